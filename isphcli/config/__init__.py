@@ -1,0 +1,3 @@
+"""Case and study configuration: pydantic models, YAML loading, dotted overrides."""
+
+from .models import CaseConfig, StudyConfig  # noqa: F401

@@ -1,0 +1,304 @@
+"""Pydantic models of a case config.
+
+Every physical input is dimensionless (METHOD.md §1): lengths in the reference length L (the body
+diameter, or the channel width for the analytic cases), velocities in the case's reference velocity U,
+times in L/U, densities in ρ_f, viscosities in μ_f. Each field carries a description and a unit in its
+schema (``json_schema_extra={"unit": ...}``); ``docs/config.md`` is generated from these models.
+"""
+
+from __future__ import annotations
+
+import math
+from enum import Enum
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+SUPPORT_RADIUS_IN_H = 3.0  # quintic spline support, METHOD.md §2
+
+
+def _field(default, description: str, unit: str = "1", **kw):
+    return Field(default, description=description, json_schema_extra={"unit": unit}, **kw)
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, use_enum_values=False)
+
+
+class CaseName(str, Enum):
+    sdd = "sdd"
+    ddd = "ddd"
+    sdr = "sdr"
+    sdm = "sdm"
+    sed = "sed"
+    poiseuille = "poiseuille"
+    couette = "couette"
+    taylor_green = "taylor_green"
+    hydrostatic = "hydrostatic"
+
+
+class Scheme(str, Enum):
+    WHM = "WHM"
+    WAM = "WAM"
+
+
+class PressureSolver(str, Enum):
+    cg = "cg"
+    jacobi = "jacobi"
+
+
+class ViscousIntegration(str, Enum):
+    explicit = "explicit"
+    implicit = "implicit"
+
+
+class GravityForm(str, Enum):
+    full = "full"
+    reduced = "reduced"
+
+
+class ProjectionWeights(str, Enum):
+    number_density = "number_density"
+    mass = "mass"
+
+
+class OperatorPositions(str, Enum):
+    predicted = "predicted"
+    current = "current"
+
+
+class BodyShape(str, Enum):
+    disc = "disc"
+    ellipse = "ellipse"
+
+
+class BodyMotion(str, Enum):
+    free = "free"
+    fixed = "fixed"
+
+
+Vec2 = tuple[float, float]
+
+
+class Physics(_Strict):
+    reynolds: float = _field(1.0, "Reynolds number Re = ρ_f U L / μ_f", gt=0)
+    density_ratio: float = _field(1.0, "solid to fluid density ratio λ_ρ = ρ_s/ρ_f", gt=0)
+    gravity: Vec2 = _field(
+        (0.0, 0.0),
+        "body-force acceleration vector (gravity, or the driving force per unit mass of a channel flow)",
+        "U²/L",
+    )
+    gravity_form: GravityForm = _field(
+        GravityForm.reduced,
+        "'full' applies ρ_i g to every particle and lets the pressure carry hydrostatics; 'reduced' applies "
+        "(ρ_i − ρ_f) g and solves for the dynamic pressure, the hydrostatic part ρ_f g·r being added back "
+        "in the reported pressure",
+    )
+    wall_velocity_bottom: float = _field(0.0, "x-velocity of the bottom wall (y = 0)", "U")
+    wall_velocity_top: float = _field(0.0, "x-velocity of the top wall (y = height)", "U")
+    contact_range: float = _field(
+        0.0, "gap ζ below which the near-contact repulsion acts (METHOD.md §10); 0 disables it", "L", ge=0
+    )
+    contact_stiffness: float = _field(
+        0.0, "near-contact repulsion coefficient c/ε_P between bodies and against walls (METHOD.md §10)",
+        "ρ_f U² L", ge=0,
+    )
+
+
+class Domain(_Strict):
+    width: float = _field(1.0, "extent of the fluid region along x (walls lie outside it)", "L", gt=0)
+    height: float = _field(1.0, "extent of the fluid region along y (walls lie outside it)", "L", gt=0)
+    periodic_x: bool = _field(False, "periodic along x (no side walls)")
+    periodic_y: bool = _field(False, "periodic along y (no bottom and top walls)")
+
+
+class Body(_Strict):
+    name: str = _field("disc", "body name used in the run file's `body` coordinate", min_length=1)
+    shape: BodyShape = _field(BodyShape.disc, "body shape")
+    diameter: float = _field(1.0, "disc diameter, or the ellipse's major axis", "L", gt=0)
+    aspect_ratio: float = _field(1.0, "major to minor axis ratio (ellipse only; 1 for a disc)", ge=1)
+    center: Vec2 = _field((0.5, 0.5), "initial centre", "L")
+    angle: float = _field(0.0, "initial angle of the major axis, counter-clockwise from +x", "degree")
+    velocity: Vec2 = _field((0.0, 0.0), "initial translational velocity", "U")
+    angular_velocity: float = _field(0.0, "initial angular velocity, counter-clockwise positive", "U/L")
+    motion: BodyMotion = _field(
+        BodyMotion.free, "'free' moves with the fluid (Eqs. 9–11); 'fixed' is held at its initial velocity"
+    )
+
+    @property
+    def semi_axes(self) -> tuple[float, float]:
+        a = 0.5 * self.diameter
+        return a, a / self.aspect_ratio
+
+    @model_validator(mode="after")
+    def _disc_is_round(self):
+        if self.shape is BodyShape.disc and self.aspect_ratio != 1.0:
+            raise ValueError("aspect_ratio must be 1 for shape 'disc' (use shape 'ellipse')")
+        return self
+
+
+class Numerics(_Strict):
+    scheme: Scheme = _field(Scheme.WHM, "interface blending of μ (and ρ when blend_density): WHM or WAM (Eqs. 7–8)")
+    viscosity_ratio: float = _field(1.0, "solid to fluid viscosity ratio λ_μ = μ_s/μ_f", gt=0)
+    blend_density: bool = _field(
+        False,
+        "also blend the density with `scheme` across the interface; off: each particle keeps its phase's "
+        "density, ρ_i = m_i ψ_i (Eq. 23)",
+    )
+    resolution: float = _field(
+        18.0, "particles per reference length L (per body diameter); Δx = 1/resolution", "1/L", ge=4
+    )
+    h_ratio: float = _field(1.0, "smoothing length over particle spacing h/Δx", ge=0.8, le=2.0)
+    cfl: float = _field(0.125, "CFL factor ξ of the time step (Eq. 18)", gt=0, le=1)
+    dt_max: float | None = _field(None, "upper bound on the time step", "L/U", gt=0)
+    kernel: Literal["quintic"] = _field("quintic", "kernel of all derivative operators (support 3h)")
+    operator_positions: OperatorPositions = _field(
+        OperatorPositions.predicted,
+        "positions at which the operators of Eqs. 21–25 are evaluated: the predicted r* (Eq. 19) or r^n",
+    )
+    pressure_solver: PressureSolver = _field(
+        PressureSolver.cg,
+        "'cg': conjugate gradients preconditioned by smoothed-aggregation AMG; 'jacobi': the paper's Jacobi iteration",
+    )
+    pressure_tolerance: float = _field(1e-6, "relative residual at which the pressure solve stops", gt=0, lt=1)
+    pressure_max_iterations: int = _field(
+        5000, "iteration cap of the pressure solve; reaching it is an error", ge=1
+    )
+    viscous: ViscousIntegration = _field(
+        ViscousIntegration.explicit, "viscous predictor (Eq. 21): explicit (the paper's) or implicit backward Euler"
+    )
+    viscous_tolerance: float = _field(1e-8, "relative residual of the implicit viscous solve", gt=0, lt=1)
+    viscous_max_iterations: int = _field(2000, "iteration cap of the implicit viscous solve", ge=1)
+    shifting: float = _field(0.04, "particle shifting coefficient ε (Eq. 20); 0 disables shifting", ge=0, le=0.5)
+    projection_weights: ProjectionWeights = _field(
+        ProjectionWeights.number_density,
+        "weights of the rigid projection (Eq. 12): w_i = 1/ψ_i (the paper's) or the mass ρ_i/ψ_i",
+    )
+    neighbor_skin: float = _field(
+        0.25, "Verlet skin of the neighbour list, in units of h; the list is rebuilt when a particle has moved half of it",
+        "h", ge=0, le=2,
+    )
+    wall_layers: int | None = _field(
+        None, "layers of wall particles; default ⌈3h/Δx⌉ (full kernel support)", ge=1
+    )
+    viscous_gradient_transpose: bool = _field(
+        False, "include the ∇μ·∇uᵀ part of ∇·τ (it lives only in the interface band)"
+    )
+
+    @property
+    def dx(self) -> float:
+        return 1.0 / self.resolution
+
+    @property
+    def h(self) -> float:
+        return self.h_ratio * self.dx
+
+    @property
+    def layers(self) -> int:
+        if self.wall_layers is not None:
+            return self.wall_layers
+        return int(math.ceil(SUPPORT_RADIUS_IN_H * self.h_ratio - 1e-9))
+
+
+class Time(_Strict):
+    end: float = _field(1.0, "simulated end time", "L/U", gt=0)
+    interval: float = _field(0.1, "interval between body and solver samples", "L/U", gt=0)
+    frame_interval: float | None = _field(
+        None, "interval between particle snapshots; default: only the first and the last state", "L/U", gt=0
+    )
+    max_steps: int | None = _field(None, "stop after this many steps (a smoke run)", ge=1)
+
+
+class Output(_Strict):
+    path: str | None = _field(None, "run file to write; default <config name>.nc beside the working directory")
+    particle_frames: bool = _field(True, "write particle snapshots to the run file")
+    compression: bool = _field(True, "zlib compression of the run file's variables")
+
+
+class CaseConfig(_Strict):
+    case: CaseName = _field(..., "benchmark geometry and initial state")
+    title: str = _field("", "free text carried into the run file")
+    physics: Physics = Field(default_factory=Physics)
+    domain: Domain = Field(default_factory=Domain)
+    bodies: list[Body] = Field(default_factory=list, description="rigid bodies (solid particles)")
+    numerics: Numerics = Field(default_factory=Numerics)
+    time: Time = Field(default_factory=Time)
+    output: Output = Field(default_factory=Output)
+
+    @model_validator(mode="after")
+    def _geometry_is_consistent(self):
+        n = self.numerics
+        dx = n.dx
+        for axis, length in (("width", self.domain.width), ("height", self.domain.height)):
+            cells = length / dx
+            if abs(cells - round(cells)) > 1e-6:
+                raise ValueError(
+                    f"domain.{axis} × numerics.resolution = {cells:.6g} must be a whole number of particles"
+                )
+        reach = SUPPORT_RADIUS_IN_H * n.h * (1.0 + n.neighbor_skin / SUPPORT_RADIUS_IN_H)
+        for axis, length, periodic in (
+            ("width", self.domain.width, self.domain.periodic_x),
+            ("height", self.domain.height, self.domain.periodic_y),
+        ):
+            if periodic and length < 2.0 * reach:
+                raise ValueError(
+                    f"periodic domain.{axis} = {length:g} must be at least twice the neighbour reach "
+                    f"(3h + skin = {reach:.4g})"
+                )
+        names = [b.name for b in self.bodies]
+        if len(set(names)) != len(names):
+            raise ValueError(f"bodies: names must be unique, got {names}")
+        for k, b in enumerate(self.bodies):
+            a, _ = b.semi_axes
+            cx, cy = b.center
+            lo_x = 0.0 if not self.domain.periodic_x else -math.inf
+            hi_x = self.domain.width if not self.domain.periodic_x else math.inf
+            lo_y = 0.0 if not self.domain.periodic_y else -math.inf
+            hi_y = self.domain.height if not self.domain.periodic_y else math.inf
+            if not (lo_x + a + dx <= cx <= hi_x - a - dx and lo_y + a + dx <= cy <= hi_y - a - dx):
+                raise ValueError(
+                    f"bodies.{k} ({b.name}): centre {tuple(b.center)} with radius {a:g} must lie inside the "
+                    f"domain [0, {self.domain.width:g}] × [0, {self.domain.height:g}] and clear of the walls "
+                    f"by at least one particle spacing ({dx:.4g})"
+                )
+            if b.diameter / dx < 4 - 1e-9:
+                raise ValueError(
+                    f"bodies.{k} ({b.name}): diameter × resolution = {b.diameter / dx:.3g}; at least 4 particles "
+                    f"per diameter are needed"
+                )
+        for i in range(len(self.bodies)):
+            for j in range(i + 1, len(self.bodies)):
+                bi, bj = self.bodies[i], self.bodies[j]
+                d = math.dist(bi.center, bj.center)
+                if d < bi.semi_axes[0] + bj.semi_axes[0] + dx:
+                    raise ValueError(
+                        f"bodies.{i} ({bi.name}) and bodies.{j} ({bj.name}) overlap or are closer than one "
+                        f"particle spacing: centre distance {d:.4g}"
+                    )
+        return self
+
+    def dimensionless_groups(self) -> dict[str, float]:
+        g = math.hypot(*self.physics.gravity)
+        groups = {
+            "reynolds": self.physics.reynolds,
+            "density_ratio": self.physics.density_ratio,
+            "viscosity_ratio": self.numerics.viscosity_ratio,
+        }
+        if g > 0:
+            groups["froude"] = 1.0 / math.sqrt(g)
+        return groups
+
+
+class StudyConfig(_Strict):
+    base: str = _field(..., "case config the study varies, relative to the study file")
+    name: str = _field("", "study name; default: the study file's stem")
+    vary: dict[str, list] = Field(
+        default_factory=dict, description="dotted config keys and the values to take (cartesian product)"
+    )
+    cases: list[dict[str, object]] = Field(
+        default_factory=list, description="extra single cases, each a mapping of dotted keys to values"
+    )
+    set: dict[str, object] = Field(default_factory=dict, description="overrides applied to every case")
+    sample_time: float = _field(30.0, "time at which the report reads its table", "L/U", gt=0)
+    reference: str | None = _field(None, "published table to compare with (e.g. 'table1')")
+

@@ -1,0 +1,77 @@
+"""What a simulation hands to the output layer: sampled body series, solver diagnostics, particle frames.
+
+The simulation appends to a ``RunRecord`` as it goes; the run-file writer (``isphcli.output.runfile``)
+turns it into the NetCDF layout of CONTRACT.md. Keeping the record free of I/O lets a failed or
+interrupted run still be written with everything it had.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class ProgressInfo:
+    """One progress report, passed to the caller's callback (CLI progress bar, sweep monitor)."""
+
+    time: float
+    end_time: float
+    step: int
+    dt: float
+    particles: int
+    elapsed_s: float
+    particle_steps_per_s: float
+    pressure_iterations: int
+
+    @property
+    def fraction(self) -> float:
+        return min(1.0, self.time / self.end_time) if self.end_time > 0 else 1.0
+
+    @property
+    def eta_s(self) -> float:
+        """Remaining wall time from total elapsed time against progress (not the last step's rate)."""
+        f = self.fraction
+        return float("inf") if f <= 0 else self.elapsed_s * (1.0 - f) / f
+
+
+@dataclass
+class RunRecord:
+    body_names: list[str]
+    particle_phase: np.ndarray  # (particle,) int8: 0 fluid, 1 solid, 2 wall
+    particle_body: np.ndarray  # (particle,) int32: body index, -1 for fluid and wall
+    attrs: dict = field(default_factory=dict)  # case, config (YAML), dimensionless groups, ...
+
+    time: list[float] = field(default_factory=list)
+    body_x: list[np.ndarray] = field(default_factory=list)  # each (body,)
+    body_y: list[np.ndarray] = field(default_factory=list)
+    body_u: list[np.ndarray] = field(default_factory=list)
+    body_v: list[np.ndarray] = field(default_factory=list)
+    body_omega: list[np.ndarray] = field(default_factory=list)
+    body_theta: list[np.ndarray] = field(default_factory=list)
+    body_fx: list[np.ndarray] = field(default_factory=list)  # hydrodynamic + body force on each body
+    body_fy: list[np.ndarray] = field(default_factory=list)
+    dt: list[float] = field(default_factory=list)
+    pressure_iterations: list[int] = field(default_factory=list)
+    pressure_residual: list[float] = field(default_factory=list)
+    viscous_iterations: list[int] = field(default_factory=list)
+    kinetic_energy: list[float] = field(default_factory=list)  # fluid kinetic energy Σ m |u|²/2
+    max_divergence: list[float] = field(default_factory=list)
+
+    frame_time: list[float] = field(default_factory=list)
+    particle_x: list[np.ndarray] = field(default_factory=list)  # each (particle,)
+    particle_y: list[np.ndarray] = field(default_factory=list)
+    particle_u: list[np.ndarray] = field(default_factory=list)
+    particle_v: list[np.ndarray] = field(default_factory=list)
+    particle_p: list[np.ndarray] = field(default_factory=list)
+
+    status: str = "running"  # completed | failed: REASON | interrupted
+    steps: int = 0
+    wall_time_s: float = 0.0
+    compile_time_s: float = 0.0
+    phase_times_s: dict = field(default_factory=dict)
+
+    @property
+    def particles(self) -> int:
+        return int(self.particle_phase.shape[0])
