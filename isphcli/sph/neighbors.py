@@ -1,0 +1,201 @@
+"""Cell-linked list → CSR neighbour arrays, with periodic directions and a Verlet skin.
+
+A particle's neighbours are every other particle within ``reach = 3h + skin`` (no cap on their
+number), listed in a fixed order (cell by cell, particles by index) so that sums over them are
+reproducible run to run. ``Box`` carries the geometry every pair kernel needs for the minimum image.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+
+
+@dataclass(frozen=True)
+class Box:
+    """Particle bounding box (walls included) and periodicity."""
+
+    lo_x: float
+    lo_y: float
+    len_x: float
+    len_y: float
+    periodic_x: bool
+    periodic_y: bool
+
+    def as_tuple(self):
+        return (self.lo_x, self.lo_y, self.len_x, self.len_y, self.periodic_x, self.periodic_y)
+
+
+@njit(cache=True, inline="always")
+def minimum_image(dx, length, periodic):
+    if periodic:
+        if dx > 0.5 * length:
+            dx -= length
+        elif dx < -0.5 * length:
+            dx += length
+    return dx
+
+
+@njit(cache=True, inline="always")
+def _cell_coordinate(x, lo, cell, n, periodic, length):
+    c = int(math.floor((x - lo) / cell))
+    if periodic:
+        c = c % n
+    elif c < 0:
+        c = 0
+    elif c >= n:
+        c = n - 1
+    return c
+
+
+@njit(cache=True)
+def _bin_particles(x, y, box, cell_x, cell_y, nx, ny, cell_start, cell_particles, particle_cell):
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    ncell = nx * ny
+    cell_start[:] = 0
+    for i in range(x.shape[0]):
+        cx = _cell_coordinate(x[i], lo_x, cell_x, nx, per_x, len_x)
+        cy = _cell_coordinate(y[i], lo_y, cell_y, ny, per_y, len_y)
+        c = cx * ny + cy
+        particle_cell[i] = c
+        cell_start[c + 1] += 1
+    for c in range(ncell):
+        cell_start[c + 1] += cell_start[c]
+    fill = cell_start[:-1].copy()
+    for i in range(x.shape[0]):
+        c = particle_cell[i]
+        cell_particles[fill[c]] = i
+        fill[c] += 1
+
+
+@njit(cache=True, inline="always")
+def _adjacent_cell(c, a, n, periodic):
+    """The a-th (a = 0, 1, 2) distinct cell adjacent to c along one axis, or -1 if there is none."""
+    if periodic and n < 3:
+        return a if a < n else -1
+    m = c + a - 1
+    if periodic:
+        return m % n
+    if m < 0 or m >= n:
+        return -1
+    return m
+
+
+@njit(cache=True, parallel=True)
+def _scan(x, y, box, reach, ny, nx, cell_start, cell_particles, particle_cell, start, index, fill):
+    """Count (fill=False) or write (fill=True) the neighbours of every particle."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    r2max = reach * reach
+    for i in prange(x.shape[0]):
+        c = particle_cell[i]
+        cx = c // ny
+        cy = c % ny
+        w = start[i] if fill else 0
+        for a in range(3):
+            mx = _adjacent_cell(cx, a, nx, per_x)
+            if mx < 0:
+                continue
+            for b in range(3):
+                my = _adjacent_cell(cy, b, ny, per_y)
+                if my < 0:
+                    continue
+                cc = mx * ny + my
+                for s in range(cell_start[cc], cell_start[cc + 1]):
+                    j = cell_particles[s]
+                    if j == i:
+                        continue
+                    dx = minimum_image(x[i] - x[j], len_x, per_x)
+                    dy = minimum_image(y[i] - y[j], len_y, per_y)
+                    if dx * dx + dy * dy < r2max:
+                        if fill:
+                            index[w] = j
+                        w += 1
+        if not fill:
+            start[i + 1] = w
+
+
+@njit(cache=True)
+def _prefix(start):
+    start[0] = 0
+    for i in range(start.shape[0] - 1):
+        start[i + 1] += start[i]
+    return start[-1]
+
+
+@njit(cache=True, parallel=True)
+def max_displacement_sq(x, y, x_ref, y_ref, box):
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    n = x.shape[0]
+    out = 0.0
+    for i in prange(n):
+        dx = minimum_image(x[i] - x_ref[i], len_x, per_x)
+        dy = minimum_image(y[i] - y_ref[i], len_y, per_y)
+        out = max(out, dx * dx + dy * dy)
+    return out
+
+
+class NeighborList:
+    """Verlet neighbour list in CSR form: neighbours of i are ``index[start[i]:start[i+1]]``.
+
+    Arrays are allocated once and grown only when the pair count exceeds the capacity, so a
+    rebuild inside the time loop does not allocate in the common case.
+    """
+
+    def __init__(self, n: int, box: Box, support: float, skin: float):
+        self.box = box
+        self.support = float(support)
+        self.skin = float(skin)
+        self.reach = self.support + self.skin
+        # A periodic axis is tiled exactly by cells no smaller than the reach; a walled axis uses
+        # reach-sized cells over the particles' bounding box.
+        self.nx, self.cell_x = self._axis_cells(box.len_x, box.periodic_x)
+        self.ny, self.cell_y = self._axis_cells(box.len_y, box.periodic_y)
+        self.cell_start = np.zeros(self.nx * self.ny + 1, np.int64)
+        self.cell_particles = np.zeros(n, np.int64)
+        self.particle_cell = np.zeros(n, np.int64)
+        self.start = np.zeros(n + 1, np.int64)
+        self.index = np.zeros(max(1, 40 * n), np.int32)
+        self.x_ref = np.zeros(n)
+        self.y_ref = np.zeros(n)
+        self.builds = 0
+
+    def _axis_cells(self, length: float, periodic: bool) -> tuple[int, float]:
+        if periodic:
+            n = max(1, int(math.floor(length / self.reach)))
+            return n, length / n
+        return int(math.ceil(length / self.reach)) + 1, self.reach
+
+    @property
+    def pairs(self) -> int:
+        return int(self.start[-1])
+
+    def needs_rebuild(self, x, y) -> bool:
+        if self.builds == 0:
+            return True
+        if self.skin <= 0.0:
+            return True
+        return max_displacement_sq(x, y, self.x_ref, self.y_ref, self.box.as_tuple()) >= (0.5 * self.skin) ** 2
+
+    def build(self, x, y) -> None:
+        box = self.box.as_tuple()
+        _bin_particles(x, y, box, self.cell_x, self.cell_y, self.nx, self.ny, self.cell_start,
+                       self.cell_particles, self.particle_cell)
+        args = (x, y, box, self.reach, self.ny, self.nx, self.cell_start, self.cell_particles, self.particle_cell)
+        _scan(*args, self.start, self.index, False)
+        total = _prefix(self.start)
+        if total > self.index.shape[0]:
+            self.index = np.zeros(int(total * 1.25) + 1, np.int32)
+        _scan(*args, self.start, self.index, True)
+        self.x_ref[:] = x
+        self.y_ref[:] = y
+        self.builds += 1
+
+    def update(self, x, y) -> bool:
+        """Rebuild if some particle moved more than half the skin; returns whether it rebuilt."""
+        if self.needs_rebuild(x, y):
+            self.build(x, y)
+            return True
+        return False

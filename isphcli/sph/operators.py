@@ -1,0 +1,246 @@
+"""Number density and the corrected SPH operators (Eqs. 13–17).
+
+All functions take positions ``x, y``, the periodic ``box`` tuple and the CSR neighbour list
+``start, index`` (self excluded, Verlet skin included: pairs beyond 3h contribute nothing).
+Vectors are returned through ``out`` arrays so that the time loop allocates nothing.
+
+Conventions: r_ij = r_i − r_j; ∇_i W_ij = W'(r) r_ij / r; V_j = 1/ψ_j; d = 2.
+"""
+
+import math
+
+from numba import njit, prange
+
+from .kernels import cubic_w, quintic_dwdr, quintic_w
+from .neighbors import minimum_image
+
+DIM = 2
+ETA2_FACTOR = 0.01  # η² = 0.01 h² in the Laplacian's denominator (Eq. 15)
+SINGULAR_DETERMINANT = 1e-6  # det(a)/(tr a / 2)² below which a_i counts as near singular
+
+
+@njit(cache=True, parallel=True)
+def number_density_and_colour(x, y, box, start, index, h, colour, psi, colour_smoothed):
+    """ψ_i = Σ_j W_ij with the self term (METHOD.md §2), and ĉ_i, the Shepard-normalised colour (Eq. 6)."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    w0 = quintic_w(0.0, h)
+    c0 = cubic_w(0.0, h)
+    for i in prange(x.shape[0]):
+        s = w0
+        num = colour[i] * c0
+        den = c0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            dx = minimum_image(x[i] - x[j], len_x, per_x)
+            dy = minimum_image(y[i] - y[j], len_y, per_y)
+            r = math.sqrt(dx * dx + dy * dy)
+            s += quintic_w(r, h)
+            wc = cubic_w(r, h)
+            num += colour[j] * wc
+            den += wc
+        psi[i] = s
+        colour_smoothed[i] = num / den
+
+
+@njit(cache=True, parallel=True)
+def correction_tensor(x, y, box, start, index, h, volume, a_inv, a_trace, singular):
+    """Inverse of a_i^{αβ} = Σ_j V_j (x_j − x_i)^α ∂W_ij/∂x_i^β (Eq. 17), stored as (xx, xy, yy).
+
+    a_i is symmetric (an outer product of r_ij with itself). Where it is near singular the
+    uncorrected operator is used (a_inv = identity) and ``singular[i]`` is set.
+    """
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        axx = 0.0
+        axy = 0.0
+        ayy = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            dx = minimum_image(x[i] - x[j], len_x, per_x)
+            dy = minimum_image(y[i] - y[j], len_y, per_y)
+            r = math.sqrt(dx * dx + dy * dy)
+            if r <= 0.0:
+                continue
+            f = -volume[j] * quintic_dwdr(r, h) / r
+            axx += f * dx * dx
+            axy += f * dx * dy
+            ayy += f * dy * dy
+        tr = axx + ayy
+        det = axx * ayy - axy * axy
+        a_trace[i] = tr if tr > 0.0 else float(DIM)
+        if tr > 0.0 and det > SINGULAR_DETERMINANT * (0.5 * tr) ** 2:
+            a_inv[i, 0] = ayy / det
+            a_inv[i, 1] = -axy / det
+            a_inv[i, 2] = axx / det
+            singular[i] = False
+        else:
+            a_inv[i, 0] = 1.0
+            a_inv[i, 1] = 0.0
+            a_inv[i, 2] = 1.0
+            singular[i] = True
+
+
+@njit(cache=True, parallel=True)
+def gradient(x, y, box, start, index, h, volume, a_inv, f, grad_x, grad_y):
+    """Corrected gradient ∇f_i = (a_iᵀ)⁻¹ Σ_j V_j (f_j − f_i) ∇_i W_ij (Eq. 13)."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        bx = 0.0
+        by = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            dx = minimum_image(x[i] - x[j], len_x, per_x)
+            dy = minimum_image(y[i] - y[j], len_y, per_y)
+            r = math.sqrt(dx * dx + dy * dy)
+            if r <= 0.0:
+                continue
+            c = volume[j] * (f[j] - f[i]) * quintic_dwdr(r, h) / r
+            bx += c * dx
+            by += c * dy
+        grad_x[i] = a_inv[i, 0] * bx + a_inv[i, 1] * by
+        grad_y[i] = a_inv[i, 1] * bx + a_inv[i, 2] * by
+
+
+@njit(cache=True, parallel=True)
+def divergence(x, y, box, start, index, h, volume, a_inv, u, v, div):
+    """Corrected divergence ∇·u_i = tr(B_i a_i⁻¹), B_i^{αβ} = Σ_j V_j (u_j − u_i)^α ∂W_ij/∂x_i^β (Eq. 13)."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        bxx = 0.0
+        bxy = 0.0
+        byx = 0.0
+        byy = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            dx = minimum_image(x[i] - x[j], len_x, per_x)
+            dy = minimum_image(y[i] - y[j], len_y, per_y)
+            r = math.sqrt(dx * dx + dy * dy)
+            if r <= 0.0:
+                continue
+            c = volume[j] * quintic_dwdr(r, h) / r
+            du = c * (u[j] - u[i])
+            dv = c * (v[j] - v[i])
+            bxx += du * dx
+            bxy += du * dy
+            byx += dv * dx
+            byy += dv * dy
+        div[i] = bxx * a_inv[i, 0] + bxy * a_inv[i, 1] + byx * a_inv[i, 1] + byy * a_inv[i, 2]
+
+
+@njit(cache=True, inline="always")
+def laplacian_pair_factor(r, h):
+    """F_ij = r_ij·∇_i W_ij / (r_ij² + η²) of Eq. (15) (≤ 0)."""
+    return quintic_dwdr(r, h) * r / (r * r + ETA2_FACTOR * h * h)
+
+
+@njit(cache=True, inline="always")
+def harmonic_mean(a, b):
+    """κ_ij = 2 κ_i κ_j / (κ_i + κ_j) (Eq. 16)."""
+    return 2.0 * a * b / (a + b)
+
+
+@njit(cache=True, parallel=True)
+def laplacian(x, y, box, start, index, h, volume, a_trace, kappa, f, out):
+    """[∇·(κ∇f)]_i = (2d/tr a_i) Σ_j V_j κ_ij (f_i − f_j) F_ij (Eq. 15)."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        s = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            dx = minimum_image(x[i] - x[j], len_x, per_x)
+            dy = minimum_image(y[i] - y[j], len_y, per_y)
+            r = math.sqrt(dx * dx + dy * dy)
+            if r <= 0.0:
+                continue
+            s += volume[j] * harmonic_mean(kappa[i], kappa[j]) * (f[i] - f[j]) * laplacian_pair_factor(r, h)
+        out[i] = 2.0 * DIM / a_trace[i] * s
+
+
+@njit(cache=True, parallel=True)
+def viscous_force(x, y, box, start, index, h, volume, a_trace, mu, u, v, out_x, out_y):
+    """∇·(μ∇u)_i for both velocity components with κ = μ (Eq. 14, operator of Eq. 15)."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        sx = 0.0
+        sy = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            dx = minimum_image(x[i] - x[j], len_x, per_x)
+            dy = minimum_image(y[i] - y[j], len_y, per_y)
+            r = math.sqrt(dx * dx + dy * dy)
+            if r <= 0.0:
+                continue
+            c = volume[j] * harmonic_mean(mu[i], mu[j]) * laplacian_pair_factor(r, h)
+            sx += c * (u[i] - u[j])
+            sy += c * (v[i] - v[j])
+        scale = 2.0 * DIM / a_trace[i]
+        out_x[i] = scale * sx
+        out_y[i] = scale * sy
+
+
+@njit(cache=True, parallel=True)
+def viscous_transpose_force(x, y, box, start, index, h, volume, a_inv, mu, u, v, out_x, out_y):
+    """The ∇μ·∇uᵀ part of ∇·τ (Eq. 3), nonzero only in the interface band: (∇u)ᵀ∇μ."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        gmx = 0.0
+        gmy = 0.0
+        bxx = 0.0
+        bxy = 0.0
+        byx = 0.0
+        byy = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            dx = minimum_image(x[i] - x[j], len_x, per_x)
+            dy = minimum_image(y[i] - y[j], len_y, per_y)
+            r = math.sqrt(dx * dx + dy * dy)
+            if r <= 0.0:
+                continue
+            c = volume[j] * quintic_dwdr(r, h) / r
+            gmx += c * (mu[j] - mu[i]) * dx
+            gmy += c * (mu[j] - mu[i]) * dy
+            bxx += c * (u[j] - u[i]) * dx
+            bxy += c * (u[j] - u[i]) * dy
+            byx += c * (v[j] - v[i]) * dx
+            byy += c * (v[j] - v[i]) * dy
+        a0 = a_inv[i, 0]
+        a1 = a_inv[i, 1]
+        a2 = a_inv[i, 2]
+        mux = a0 * gmx + a1 * gmy
+        muy = a1 * gmx + a2 * gmy
+        dudx = a0 * bxx + a1 * bxy
+        dudy = a1 * bxx + a2 * bxy
+        dvdx = a0 * byx + a1 * byy
+        dvdy = a1 * byx + a2 * byy
+        out_x[i] = dudx * mux + dvdx * muy
+        out_y[i] = dudy * mux + dvdy * muy
+
+
+@njit(cache=True, parallel=True)
+def assemble_laplacian_matrix(x, y, box, start, index, h, volume, kappa, data, indices, indptr):
+    """Symmetric form of the operator of Eq. (15): K_ij = −V_i V_j κ_ij F_ij (≥ 0) as a graph Laplacian.
+
+    Row i holds its diagonal Σ_j K_ij first, then −K_ij for each neighbour, so that
+    (G f)_i = Σ_j K_ij (f_i − f_j) = −(V_i tr a_i / 2d) [∇·(κ∇f)]_i.
+    """
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    n = x.shape[0]
+    for i in prange(n):
+        row = start[i] + i
+        indptr[i] = row
+        indices[row] = i
+        diag = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            dx = minimum_image(x[i] - x[j], len_x, per_x)
+            dy = minimum_image(y[i] - y[j], len_y, per_y)
+            r = math.sqrt(dx * dx + dy * dy)
+            kij = 0.0
+            if r > 0.0:
+                kij = -volume[i] * volume[j] * harmonic_mean(kappa[i], kappa[j]) * laplacian_pair_factor(r, h)
+            pos = row + 1 + (k - start[i])
+            indices[pos] = j
+            data[pos] = -kij
+            diag += kij
+        data[row] = diag
+    indptr[n] = start[n] + n
