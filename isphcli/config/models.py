@@ -181,6 +181,12 @@ class Numerics(_Strict):
     wall_layers: int | None = _field(
         None, "layers of wall particles; default ⌈3h/Δx⌉ (full kernel support)", ge=1
     )
+    wall_extrapolation_limit: float = _field(
+        8.0,
+        "cap β_max of the factor 1 + d_wall/d_fluid by which a wall particle's velocity is extrapolated "
+        "through the no-slip plane in the viscous term; 1 gives plain wall particles carrying the wall velocity",
+        ge=1.0,
+    )
     viscous_gradient_transpose: bool = _field(
         False, "include the ∇μ·∇uᵀ part of ∇·τ (it lives only in the interface band)"
     )

@@ -156,13 +156,34 @@ def laplacian(x, y, box, start, index, h, volume, a_trace, kappa, f, out):
         out[i] = 2.0 * DIM / a_trace[i] * s
 
 
+@njit(cache=True, inline="always")
+def wall_extrapolation(xi, yi, xj, yj, wall_axis_j, wall_plane_j, beta_max):
+    """Morris-type factor β for a pair (i off the wall, j a wall particle): the wall particle carries the
+    velocity u_w − (d_j/d_i)(u_i − u_w) extrapolated through the no-slip plane, so that
+    u_i − u_j = β (u_i − u_w) with β = min(β_max, 1 + d_j/d_i). β = 1 for any other pair."""
+    if wall_axis_j < 0:
+        return 1.0
+    if wall_axis_j == 0:
+        di = abs(xi - wall_plane_j)
+        dj = abs(xj - wall_plane_j)
+    else:
+        di = abs(yi - wall_plane_j)
+        dj = abs(yj - wall_plane_j)
+    if di <= 0.0:
+        return beta_max
+    return min(beta_max, 1.0 + dj / di)
+
+
 @njit(cache=True, parallel=True)
-def viscous_force(x, y, box, start, index, h, volume, a_trace, mu, u, v, out_x, out_y):
-    """∇·(μ∇u)_i for both velocity components with κ = μ (Eq. 14, operator of Eq. 15)."""
+def viscous_force(x, y, box, start, index, h, volume, a_trace, mu, u, v, wall_axis, wall_plane, beta_max,
+                  out_x, out_y):
+    """∇·(μ∇u)_i for both velocity components with κ = μ (Eq. 14, operator of Eq. 15); wall neighbours
+    carry the velocity extrapolated through the wall (see ``wall_extrapolation``)."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
     for i in prange(x.shape[0]):
         sx = 0.0
         sy = 0.0
+        own_wall = wall_axis[i] >= 0
         for k in range(start[i], start[i + 1]):
             j = index[k]
             dx = minimum_image(x[i] - x[j], len_x, per_x)
@@ -171,6 +192,8 @@ def viscous_force(x, y, box, start, index, h, volume, a_trace, mu, u, v, out_x, 
             if r <= 0.0:
                 continue
             c = volume[j] * harmonic_mean(mu[i], mu[j]) * laplacian_pair_factor(r, h)
+            if not own_wall:
+                c *= wall_extrapolation(x[i], y[i], x[j], y[j], wall_axis[j], wall_plane[j], beta_max)
             sx += c * (u[i] - u[j])
             sy += c * (v[i] - v[j])
         scale = 2.0 * DIM / a_trace[i]

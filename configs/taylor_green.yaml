@@ -1,0 +1,16 @@
+# Taylor–Green vortex decay in the periodic unit square (CASES.md §A), Re = 100.
+case: taylor_green
+title: Taylor-Green vortex, Re = 100
+physics:
+  reynolds: 100.0
+domain:
+  width: 1.0
+  height: 1.0
+  periodic_x: true
+  periodic_y: true
+numerics:
+  resolution: 50
+time:
+  end: 0.5
+  interval: 0.01
+  frame_interval: 0.1

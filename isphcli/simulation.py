@@ -1,0 +1,169 @@
+"""The run loop: time-step control, sampling, progress, failure detection.
+
+``run_simulation`` never raises for a physics failure: it returns the record with ``status`` set to
+``completed``, ``failed: REASON`` or ``interrupted`` and everything sampled until then.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Callable
+
+from .cases.builders import build
+from .config.models import CaseConfig
+from .record import ProgressInfo, RunRecord
+from .step import SimulationUnstable, StepSolver
+
+TIME_EPS = 1e-9
+
+
+def describe_setup(config: CaseConfig) -> dict:
+    """What a run will be: particle counts by phase, spacing, groups and solver settings."""
+    setup = build(config)
+    n = config.numerics
+    return {
+        "case": config.case.value,
+        "particles": setup.particles.count,
+        "by_phase": setup.particles.counts_by_phase(),
+        "bodies": {name: int(setup.bodies.start[k + 1] - setup.bodies.start[k])
+                   for k, name in enumerate(setup.bodies.names)},
+        "dx": n.dx,
+        "h": n.h,
+        "wall_layers": n.layers,
+        "groups": config.dimensionless_groups(),
+        "scheme": n.scheme.value,
+        "viscous": n.viscous.value,
+        "pressure_solver": n.pressure_solver.value,
+        "pressure_tolerance": n.pressure_tolerance,
+        "cfl": n.cfl,
+        "end_time": config.time.end,
+    }
+
+
+def _sample(record: RunRecord, solver: StepSolver, t: float, dt: float) -> None:
+    B = solver.bodies
+    record.time.append(t)
+    record.body_x.append(B.ref_x.copy())
+    record.body_y.append(B.ref_y.copy())
+    record.body_u.append(B.u.copy())
+    record.body_v.append(B.v.copy())
+    record.body_omega.append(B.omega.copy())
+    record.body_theta.append(B.theta.copy())
+    record.body_fx.append(solver.body_fx.copy())
+    record.body_fy.append(solver.body_fy.copy())
+    record.dt.append(dt)
+    record.pressure_iterations.append(int(solver.pressure_iterations))
+    record.pressure_residual.append(float(solver.pressure_residual))
+    record.viscous_iterations.append(int(solver.viscous_iterations))
+    record.kinetic_energy.append(solver.kinetic_energy())
+    record.max_divergence.append(solver.max_divergence())
+
+
+def _frame(record: RunRecord, solver: StepSolver, t: float) -> None:
+    P = solver.p
+    record.frame_time.append(t)
+    record.particle_x.append(P.x.copy())
+    record.particle_y.append(P.y.copy())
+    record.particle_u.append(P.u.copy())
+    record.particle_v.append(P.v.copy())
+    record.particle_p.append(solver.reported_pressure())
+
+
+def run_simulation(
+    config: CaseConfig,
+    *,
+    progress: Callable[[ProgressInfo], None] | None = None,
+    progress_interval_s: float = 0.5,
+    should_stop: Callable[[], bool] | None = None,
+) -> RunRecord:
+    setup = build(config)
+    solver = StepSolver(config, setup)
+    P = solver.p
+    record = RunRecord(body_names=list(setup.bodies.names), particle_phase=P.phase.copy(),
+                       particle_body=P.body.copy())
+    record.attrs.update(config.dimensionless_groups())
+    tcfg = config.time
+    end = tcfg.end
+    frames = config.output.particle_frames
+    t = 0.0
+    step = 0
+    _sample(record, solver, t, solver.time_step())
+    if frames:
+        _frame(record, solver, t)
+    next_sample = tcfg.interval
+    next_frame = tcfg.frame_interval if tcfg.frame_interval else math.inf
+    wall0 = time.perf_counter()
+    last_report = wall0
+    first_step_s = second_step_s = None
+    dt = 0.0
+    try:
+        while t < end - TIME_EPS:
+            if should_stop is not None and should_stop():
+                record.status = "interrupted"
+                break
+            if tcfg.max_steps is not None and step >= tcfg.max_steps:
+                break
+            dt_cfl = solver.time_step()
+            if not (dt_cfl > 0.0 and math.isfinite(dt_cfl)):
+                raise SimulationUnstable(f"time step is {dt_cfl}")
+            target = min(next_sample, next_frame, end)
+            gap = target - t
+            # land on sample times exactly, with equal steps no larger than the CFL step
+            dt = gap / math.ceil(gap / dt_cfl - 1e-9)
+            ts = time.perf_counter()
+            solver.advance(dt)
+            elapsed_step = time.perf_counter() - ts
+            if first_step_s is None:
+                first_step_s = elapsed_step
+            elif second_step_s is None:
+                second_step_s = elapsed_step
+            step += 1
+            t = target if abs(t + dt - target) < TIME_EPS * max(1.0, target) else t + dt
+            if t >= next_sample - TIME_EPS:
+                _sample(record, solver, t, dt)
+                next_sample += tcfg.interval
+            if t >= next_frame - TIME_EPS:
+                if frames:
+                    _frame(record, solver, t)
+                next_frame += tcfg.frame_interval
+            now = time.perf_counter()
+            if progress is not None and now - last_report >= progress_interval_s:
+                last_report = now
+                elapsed = now - wall0
+                progress(ProgressInfo(t, end, step, dt, P.count, elapsed, P.count * step / max(elapsed, 1e-12),
+                                      int(solver.pressure_iterations)))
+        if record.status == "running":
+            record.status = "completed"
+    except SimulationUnstable as exc:
+        record.status = f"failed: {exc} (t = {t:.6g}, step {step})"
+    except KeyboardInterrupt:
+        record.status = "interrupted"
+    record.steps = step
+    record.wall_time_s = time.perf_counter() - wall0
+    if first_step_s is not None and second_step_s is not None:
+        record.compile_time_s = max(0.0, first_step_s - second_step_s)
+    if (not record.time or record.time[-1] < t - TIME_EPS) and not record.status.startswith("failed"):
+        _sample(record, solver, t, dt)
+    if frames and (not record.frame_time or record.frame_time[-1] < t - TIME_EPS) \
+            and not record.status.startswith("failed"):
+        _frame(record, solver, t)
+    record.phase_times_s = dict(solver.timer.totals)
+    record.attrs.update({
+        "neighbour_builds": solver.nl.builds,
+        "pressure_preconditioner_setups": solver.pressure_solver.setups,
+        "final_time": t,
+    })
+    if progress is not None:
+        elapsed = record.wall_time_s
+        progress(ProgressInfo(t, end, step, dt, P.count, elapsed, P.count * step / max(elapsed, 1e-12),
+                              int(solver.pressure_iterations)))
+    return record
+
+
+def particle_steps_per_second(record: RunRecord) -> float:
+    run_time = record.wall_time_s - record.compile_time_s
+    return record.particles * record.steps / run_time if run_time > 0 else float("nan")
+
+
+__all__ = ["run_simulation", "describe_setup", "particle_steps_per_second"]

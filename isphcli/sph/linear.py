@@ -1,0 +1,163 @@
+"""Solvers for the symmetric systems of the step: the pressure Poisson equation (Eq. 24) and the
+implicit viscous predictor.
+
+Both systems are assembled as symmetric CSR matrices (graph Laplacians, plus a positive diagonal for
+the viscous one). The Krylov path is conjugate gradients preconditioned by smoothed-aggregation AMG
+(pyamg); the hierarchy is kept across steps and rebuilt only when the iteration count has grown, since
+the matrix changes little from one step to the next and a slightly stale preconditioner is still a
+symmetric positive definite one. The Jacobi path is the paper's. Every solve reports its iterations and
+final relative residual; hitting the iteration cap raises ``SolverDidNotConverge``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numba import njit, prange
+
+
+class SolverDidNotConverge(RuntimeError):
+    pass
+
+
+@njit(cache=True, parallel=True)
+def csr_matvec(data, indices, indptr, x, out):
+    for i in prange(indptr.shape[0] - 1):
+        s = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            s += data[k] * x[indices[k]]
+        out[i] = s
+
+
+@njit(cache=True)
+def _norm(a):
+    s = 0.0
+    for i in range(a.shape[0]):
+        s += a[i] * a[i]
+    return math.sqrt(s)
+
+
+@njit(cache=True)
+def _jacobi(data, indices, indptr, b, x, tmp, resid, tol, bnorm, max_iter, check_every, project_mean):
+    """Jacobi iteration x ← D⁻¹ (b − (A − D) x), diagonal stored first in each row."""
+    n = b.shape[0]
+    it = 0
+    rel = np.inf
+    while it < max_iter:
+        for i in range(n):
+            s = b[i]
+            for k in range(indptr[i] + 1, indptr[i + 1]):
+                s -= data[k] * x[indices[k]]
+            tmp[i] = s / data[indptr[i]]
+        x[:] = tmp
+        it += 1
+        if it % check_every == 0 or it == max_iter:
+            if project_mean:
+                x -= x.mean()
+            for i in range(n):
+                s = 0.0
+                for k in range(indptr[i], indptr[i + 1]):
+                    s += data[k] * x[indices[k]]
+                resid[i] = b[i] - s
+            rel = _norm(resid) / bnorm
+            if rel <= tol:
+                break
+    return it, rel
+
+
+class SymmetricSolver:
+    """Solves A x = b for a symmetric positive (semi-)definite CSR matrix, warm-started.
+
+    ``singular=True`` marks a graph Laplacian with the constant null space (closed or periodic
+    domain): the right-hand side is projected onto the range and the mean of x is set to zero.
+    """
+
+    def __init__(self, method: str, tol: float, max_iter: int, singular: bool, name: str):
+        if method not in ("cg", "jacobi"):
+            raise ValueError(f"unknown solver {method!r}; allowed: cg, jacobi")
+        self.method = method
+        self.tol = tol
+        self.max_iter = max_iter
+        self.singular = singular
+        self.name = name
+        self._hierarchy = None
+        self._iterations_after_setup = None
+        self.setups = 0
+        self.last_iterations = 0
+        self.last_residual = 0.0
+        self._tmp = None
+        self._resid = None
+
+    def _preconditioner(self, A: sp.csr_matrix, force: bool):
+        import pyamg
+
+        if self._hierarchy is None or force or self._hierarchy.levels[0].A.shape != A.shape:
+            kw = dict(symmetry="hermitian", max_coarse=200, keep=False)
+            if self.singular:
+                kw["B"] = np.ones((A.shape[0], 1))
+            self._hierarchy = pyamg.smoothed_aggregation_solver(A, **kw)
+            self._iterations_after_setup = None
+            self.setups += 1
+        return self._hierarchy.aspreconditioner(cycle="V")
+
+    def solve(self, A: sp.csr_matrix, b: np.ndarray, x: np.ndarray) -> tuple[int, float]:
+        """Overwrites x (the warm start) with the solution; returns (iterations, relative residual)."""
+        if self.singular:
+            b = b - b.mean()
+        bnorm = float(np.linalg.norm(b))
+        if bnorm == 0.0 or not math.isfinite(bnorm):
+            if not math.isfinite(bnorm):
+                raise SolverDidNotConverge(f"{self.name} solve: right-hand side is not finite")
+            x[:] = 0.0
+            self.last_iterations, self.last_residual = 0, 0.0
+            return 0, 0.0
+        if self.method == "jacobi":
+            its, rel = self._solve_jacobi(A, b, x, bnorm)
+        else:
+            its, rel = self._solve_cg(A, b, x, bnorm)
+        if self.singular:
+            x -= x.mean()
+        self.last_iterations, self.last_residual = its, rel
+        if not (rel <= self.tol):
+            raise SolverDidNotConverge(
+                f"{self.name} solve did not converge: relative residual {rel:.3e} > {self.tol:.1e} "
+                f"after {its} iterations (cap {self.max_iter})"
+            )
+        return its, rel
+
+    def _solve_jacobi(self, A, b, x, bnorm):
+        n = b.shape[0]
+        if self._tmp is None or self._tmp.shape[0] != n:
+            self._tmp = np.empty(n)
+            self._resid = np.empty(n)
+        return _jacobi(A.data, A.indices, A.indptr, b, x, self._tmp, self._resid, self.tol, bnorm,
+                       self.max_iter, 10, self.singular)
+
+    def _solve_cg(self, A, b, x, bnorm):
+        its, rel = self._pcg(A, b, x, bnorm, force_setup=False)
+        if self._iterations_after_setup is None:
+            self._iterations_after_setup = its
+        elif its > max(1.5 * self._iterations_after_setup, self._iterations_after_setup + 4) or rel > self.tol:
+            # the kept hierarchy has gone stale: rebuild it for the next steps (and this one if needed)
+            if rel > self.tol:
+                its2, rel = self._pcg(A, b, x, bnorm, force_setup=True)
+                its += its2
+            else:
+                self._hierarchy = None
+        return its, rel
+
+    def _pcg(self, A, b, x, bnorm, force_setup):
+        M = self._preconditioner(A, force_setup)
+        count = [0]
+
+        def callback(_):
+            count[0] += 1
+
+        x0 = x.copy()
+        sol, info = spla.cg(A, b, x0=x0, rtol=self.tol, atol=0.0, maxiter=self.max_iter, M=M, callback=callback)
+        x[:] = sol
+        rel = float(np.linalg.norm(b - A @ sol)) / bnorm
+        return count[0], rel

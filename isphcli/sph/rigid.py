@@ -1,0 +1,155 @@
+"""Rigid bodies: the projection of a body's particle velocities to rigid motion (Eqs. 9–12), their rigid
+placement, the force diagnostic and the near-contact repulsion (METHOD.md §10).
+
+A body's particles are ``body_particles[body_start[b]:body_start[b+1]]``. Each body carries a reference
+point (its centroid, ``ref_x, ref_y``) and an angle; particle offsets from the reference in the body frame
+are fixed at set-up, so a body stays exactly rigid however long it runs.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .neighbors import minimum_image
+
+
+@njit(cache=True)
+def rigid_projection(x, y, u, v, weights, body_start, body_particles, ref_x, ref_y, box, free,
+                     prescribed_u, prescribed_v, prescribed_omega, out_u, out_v, out_omega):
+    """Rigid motion of equal weighted momentum for each free body (Eqs. 9–12):
+
+    (12) M = Σ w_i, r_c = Σ w_i r_i / M, I = Σ w_i |r_i − r_c|²; (9) U = Σ w_i u_i / M;
+    (10) Ω = Σ w_i [(x_i − x_c) v_i − (y_i − y_c) u_i] / I.
+    Returns, through ``out_*``, the velocity of each body's reference point and Ω; held bodies get
+    their prescribed motion. ``set_rigid_velocities`` then applies Eq. (11) to the particles.
+    """
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for b in range(body_start.shape[0] - 1):
+        if not free[b]:
+            out_u[b] = prescribed_u[b]
+            out_v[b] = prescribed_v[b]
+            out_omega[b] = prescribed_omega[b]
+            continue
+        s0 = body_start[b]
+        s1 = body_start[b + 1]
+        m = 0.0
+        mx = 0.0
+        my = 0.0
+        mu_ = 0.0
+        mv = 0.0
+        for s in range(s0, s1):
+            i = body_particles[s]
+            w = weights[i]
+            rx = minimum_image(x[i] - ref_x[b], len_x, per_x)
+            ry = minimum_image(y[i] - ref_y[b], len_y, per_y)
+            m += w
+            mx += w * rx
+            my += w * ry
+            mu_ += w * u[i]
+            mv += w * v[i]
+        cx = mx / m
+        cy = my / m
+        U = mu_ / m
+        V = mv / m
+        inertia = 0.0
+        ang = 0.0
+        for s in range(s0, s1):
+            i = body_particles[s]
+            w = weights[i]
+            rx = minimum_image(x[i] - ref_x[b], len_x, per_x) - cx
+            ry = minimum_image(y[i] - ref_y[b], len_y, per_y) - cy
+            inertia += w * (rx * rx + ry * ry)
+            ang += w * (rx * v[i] - ry * u[i])
+        W = ang / inertia if inertia > 0.0 else 0.0
+        # the reference point lies at −(cx, cy) from the weighted centre r_c
+        out_u[b] = U + W * cy
+        out_v[b] = V - W * cx
+        out_omega[b] = W
+
+
+@njit(cache=True)
+def set_rigid_velocities(x, y, body_start, body_particles, ref_x, ref_y, box, body_u, body_v, body_omega, which,
+                         u, v):
+    """u_i = U + Ω ẑ × (r_i − X) on the particles of the bodies selected by ``which`` (Eq. 11)."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for b in range(body_start.shape[0] - 1):
+        if not which[b]:
+            continue
+        for s in range(body_start[b], body_start[b + 1]):
+            i = body_particles[s]
+            rx = minimum_image(x[i] - ref_x[b], len_x, per_x)
+            ry = minimum_image(y[i] - ref_y[b], len_y, per_y)
+            u[i] = body_u[b] - body_omega[b] * ry
+            v[i] = body_v[b] + body_omega[b] * rx
+
+
+@njit(cache=True)
+def body_force(mass, u_new, v_new, u_old, v_old, dt, body_start, body_particles, fx, fy):
+    """Net force on each body, Σ_S m_i (ũ_i − u_iⁿ)/Δt with ũ the unprojected velocity: the body force
+    plus the pressure and viscous forces of the fluid (before the rigid projection)."""
+    for b in range(body_start.shape[0] - 1):
+        sx = 0.0
+        sy = 0.0
+        for s in range(body_start[b], body_start[b + 1]):
+            i = body_particles[s]
+            sx += mass[i] * (u_new[i] - u_old[i])
+            sy += mass[i] * (v_new[i] - v_old[i])
+        fx[b] = sx / dt
+        fy[b] = sy / dt
+
+
+@njit(cache=True)
+def place_rigid(body_start, body_particles, offset_x, offset_y, ref_x, ref_y, theta, box, x, y):
+    """r_i = X_b + R(θ_b) d_i for every body particle, wrapped into a periodic box."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for b in range(body_start.shape[0] - 1):
+        c = math.cos(theta[b])
+        s_ = math.sin(theta[b])
+        for s in range(body_start[b], body_start[b + 1]):
+            i = body_particles[s]
+            px = ref_x[b] + c * offset_x[i] - s_ * offset_y[i]
+            py = ref_y[b] + s_ * offset_x[i] + c * offset_y[i]
+            if per_x:
+                px = lo_x + (px - lo_x) % len_x
+            if per_y:
+                py = lo_y + (py - lo_y) % len_y
+            x[i] = px
+            y[i] = py
+
+
+def contact_forces(ref_x, ref_y, radius, box, walls, contact_range, stiffness):
+    """Short-range repulsion of Glowinski et al. (METHOD.md §10) between bodies and against walls:
+    F = c ((R_i + R_j + ζ − d)/ζ)² (X_i − X_j)/d when d < R_i + R_j + ζ; a wall acts through the mirror
+    image of the centre. ``walls`` lists (axis, position) of the solid walls."""
+    n = ref_x.shape[0]
+    fx = np.zeros(n)
+    fy = np.zeros(n)
+    if contact_range <= 0.0 or stiffness <= 0.0:
+        return fx, fy
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    zeta = contact_range
+    for i in range(n):
+        for j in range(i + 1, n):
+            dx = minimum_image(ref_x[i] - ref_x[j], len_x, per_x)
+            dy = minimum_image(ref_y[i] - ref_y[j], len_y, per_y)
+            d = math.hypot(dx, dy)
+            reach = radius[i] + radius[j] + zeta
+            if 0.0 < d < reach:
+                f = stiffness * ((reach - d) / zeta) ** 2 / d
+                fx[i] += f * dx
+                fy[i] += f * dy
+                fx[j] -= f * dx
+                fy[j] -= f * dy
+        for axis, position in walls:
+            c = ref_x[i] if axis == 0 else ref_y[i]
+            d = 2.0 * abs(c - position)
+            reach = 2.0 * radius[i] + zeta
+            if 0.0 < d < reach:
+                f = stiffness * ((reach - d) / zeta) ** 2
+                sign = 1.0 if c > position else -1.0
+                if axis == 0:
+                    fx[i] += sign * f
+                else:
+                    fy[i] += sign * f
+    return fx, fy

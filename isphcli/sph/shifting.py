@@ -1,0 +1,43 @@
+"""Particle shifting (Eq. 20)."""
+
+import math
+
+from numba import njit, prange
+
+from .neighbors import minimum_image
+
+
+@njit(cache=True, parallel=True)
+def shifting_displacement(x, y, box, start, index, support, movable, coefficient, speed_max, dt, out_x, out_y):
+    """δr_i = ε r̄_i² |u|_max Δt Σ_j r_ij / r_ij³ for movable (fluid) particles, zero for the others (Eq. 20).
+
+    r̄_i is the mean distance to the neighbours within the kernel support.
+    """
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        out_x[i] = 0.0
+        out_y[i] = 0.0
+        if not movable[i]:
+            continue
+        sx = 0.0
+        sy = 0.0
+        rsum = 0.0
+        count = 0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            dx = minimum_image(x[i] - x[j], len_x, per_x)
+            dy = minimum_image(y[i] - y[j], len_y, per_y)
+            r = math.sqrt(dx * dx + dy * dy)
+            if r <= 0.0 or r >= support:
+                continue
+            r3 = r * r * r
+            sx += dx / r3
+            sy += dy / r3
+            rsum += r
+            count += 1
+        if count == 0:
+            continue
+        rbar = rsum / count
+        c = coefficient * rbar * rbar * speed_max * dt
+        out_x[i] = c * sx
+        out_y[i] = c * sy

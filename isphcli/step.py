@@ -1,0 +1,534 @@
+"""One ISPH time step in the paper's order (Eqs. 18–26), over preallocated structure-of-arrays data.
+
+``StepSolver`` owns every work array; ``advance(dt)`` performs: shifting (Eq. 20) at rⁿ, predicted
+positions (Eq. 19), number density and colour (Eq. 6), correction tensor (Eq. 17), properties
+(Eqs. 7–8, 23), viscous predictor (Eq. 21, explicit or implicit), number-density update (Eq. 22–23),
+pressure Poisson equation (Eq. 24), velocity correction (Eq. 25), rigid projection (Eqs. 9–12) and the
+trapezoidal position update (Eq. 26). The only allocations in a step are the sparse-matrix wrappers
+and the Krylov solver's vectors; particle and pair arrays are reused.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections import defaultdict
+
+import numpy as np
+import scipy.sparse as sp
+from numba import njit, prange
+
+from .cases.builders import Setup
+from .config.models import CaseConfig, GravityForm, OperatorPositions, ProjectionWeights, Scheme, ViscousIntegration
+from .particles import FLUID, SOLID, WALL
+from .sph import operators as op
+from .sph import properties, rigid, shifting
+from .sph.kernels import QUINTIC_SUPPORT
+from .sph.linear import SolverDidNotConverge, SymmetricSolver
+from .sph.neighbors import NeighborList
+
+
+class SimulationUnstable(RuntimeError):
+    pass
+
+
+@njit(cache=True, parallel=True)
+def _predict_positions(x, y, u, v, sx, sy, phase, dt, box, out_x, out_y):
+    """r* = rⁿ + Δt uⁿ + δr for fluid and walls (Eq. 19); bodies are placed rigidly elsewhere."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        if phase[i] == SOLID:
+            continue
+        px = x[i] + dt * u[i] + sx[i]
+        py = y[i] + dt * v[i] + sy[i]
+        if per_x:
+            px = lo_x + (px - lo_x) % len_x
+        if per_y:
+            py = lo_y + (py - lo_y) % len_y
+        out_x[i] = px
+        out_y[i] = py
+
+
+@njit(cache=True, parallel=True)
+def _final_positions(x, y, u_old, v_old, u, v, sx, sy, phase, dt, box):
+    """r^{n+1} = rⁿ + (Δt/2)(uⁿ + u^{n+1}) + δr for fluid and walls (Eq. 26)."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        if phase[i] == SOLID:
+            continue
+        px = x[i] + 0.5 * dt * (u_old[i] + u[i]) + sx[i]
+        py = y[i] + 0.5 * dt * (v_old[i] + v[i]) + sy[i]
+        if per_x:
+            px = lo_x + (px - lo_x) % len_x
+        if per_y:
+            py = lo_y + (py - lo_y) % len_y
+        x[i] = px
+        y[i] = py
+
+
+@njit(cache=True, parallel=True)
+def _explicit_predictor(u, v, visc_x, visc_y, rho, gx_eff, gy_eff, phase, wall_u, wall_v, reynolds, dt, us, vs):
+    """u* = uⁿ + Δt [∇·(μ∇u)/(Re ρ) + g] (Eq. 21); walls keep their prescribed velocity."""
+    for i in prange(u.shape[0]):
+        if phase[i] == WALL:
+            us[i] = wall_u[i]
+            vs[i] = wall_v[i]
+        else:
+            us[i] = u[i] + dt * (visc_x[i] / (reynolds * rho[i]) + gx_eff[i])
+            vs[i] = v[i] + dt * (visc_y[i] / (reynolds * rho[i]) + gy_eff[i])
+
+
+@njit(cache=True, parallel=True)
+def _effective_gravity(rho, gx, gy, rho_fluid, reduce_x, reduce_y, out_x, out_y):
+    """Body force per unit mass: g, or (1 − ρ_f/ρ_i) g along the axes whose hydrostatic part ρ_f g·r the
+    reduced form carries analytically (walled axes; along a periodic axis no such pressure exists)."""
+    for i in prange(rho.shape[0]):
+        f = 1.0 - rho_fluid / rho[i]
+        out_x[i] = f * gx if reduce_x else gx
+        out_y[i] = f * gy if reduce_y else gy
+
+
+@njit(cache=True, parallel=True)
+def _viscous_system(data, indptr, indices, dirichlet, rho, volume, a_trace, reynolds, dt, u, v,
+                    gx_eff, gy_eff, extra_x, extra_y, known_u, known_v, x, y, wall_axis, wall_plane, beta_max,
+                    rhs_u, rhs_v):
+    """Turn the μ graph Laplacian G_μ into the backward-Euler system of Eq. (21) scaled by c_i = ρ_i Re V_i tr a_i/(2d Δt):
+    (c_i + G_μ) u* = c_i (uⁿ + Δt g) with the Dirichlet particles (walls, held bodies) moved to the right side."""
+    n = rho.shape[0]
+    for i in prange(n):
+        r0 = indptr[i]
+        if dirichlet[i]:
+            data[r0] = 1.0
+            for k in range(r0 + 1, indptr[i + 1]):
+                data[k] = 0.0
+            rhs_u[i] = known_u[i]
+            rhs_v[i] = known_v[i]
+            continue
+        c = rho[i] * reynolds * volume[i] * a_trace[i] / (2.0 * op.DIM * dt)
+        bu = c * (u[i] + dt * (gx_eff[i] + extra_x[i] / (reynolds * rho[i])))
+        bv = c * (v[i] + dt * (gy_eff[i] + extra_y[i] / (reynolds * rho[i])))
+        for k in range(r0 + 1, indptr[i + 1]):
+            j = indices[k]
+            if dirichlet[j]:
+                beta = op.wall_extrapolation(x[i], y[i], x[j], y[j], wall_axis[j], wall_plane[j], beta_max)
+                bu -= beta * data[k] * known_u[j]
+                bv -= beta * data[k] * known_v[j]
+                data[r0] -= (beta - 1.0) * data[k]
+                data[k] = 0.0
+        data[r0] += c
+        rhs_u[i] = bu
+        rhs_v[i] = bv
+
+
+@njit(cache=True, parallel=True)
+def _pressure_rhs(div, volume, a_trace, dt, out):
+    """Right side of Eq. (24) in the symmetric scaling: b_i = −(V_i tr a_i / 2d) (∇·u*)_i / Δt."""
+    for i in prange(div.shape[0]):
+        out[i] = -volume[i] * a_trace[i] / (2.0 * op.DIM) * div[i] / dt
+
+
+@njit(cache=True, parallel=True)
+def _correct_velocity(us, vs, gpx, gpy, rho_star, phase, dt, u, v):
+    """u^{n+1} = u* − Δt ∇p / ρ* (Eq. 25) on fluid and solid particles."""
+    for i in prange(us.shape[0]):
+        if phase[i] == WALL:
+            u[i] = us[i]
+            v[i] = vs[i]
+        else:
+            u[i] = us[i] - dt * gpx[i] / rho_star[i]
+            v[i] = vs[i] - dt * gpy[i] / rho_star[i]
+
+
+@njit(cache=True, parallel=True)
+def _update_number_density(psi, div, dt, out):
+    """ψ* = ψⁿ − Δt ψⁿ (∇·u*) (Eq. 22)."""
+    for i in prange(psi.shape[0]):
+        out[i] = psi[i] * (1.0 - dt * div[i])
+
+
+@njit(cache=True)
+def _max_speed(u, v):
+    m = 0.0
+    for i in range(u.shape[0]):
+        s = u[i] * u[i] + v[i] * v[i]
+        if s > m:
+            m = s
+    return math.sqrt(m)
+
+
+@njit(cache=True)
+def _all_finite(a):
+    for i in range(a.shape[0]):
+        if not math.isfinite(a[i]):
+            return False
+    return True
+
+
+@njit(cache=True)
+def _count_escaped(x, y, phase, x0, x1, y0, y1, per_x, per_y):
+    n = 0
+    for i in range(x.shape[0]):
+        if phase[i] == WALL:
+            continue
+        if (not per_x and (x[i] < x0 or x[i] > x1)) or (not per_y and (y[i] < y0 or y[i] > y1)):
+            n += 1
+    return n
+
+
+class PhaseTimer:
+    def __init__(self):
+        self.totals = defaultdict(float)
+        self._t = None
+        self._name = None
+
+    def start(self, name):
+        now = time.perf_counter()
+        if self._name is not None:
+            self.totals[self._name] += now - self._t
+        self._name = name
+        self._t = now
+
+    def stop(self):
+        self.start(None)
+        self._name = None
+
+
+class StepSolver:
+    def __init__(self, config: CaseConfig, setup: Setup):
+        self.config = config
+        num = config.numerics
+        phys = config.physics
+        self.p = setup.particles
+        self.bodies = setup.bodies
+        self.box = setup.box.as_tuple()
+        self.box_obj = setup.box
+        self.walls = setup.walls
+        self.fluid_bounds = setup.fluid_bounds
+        n = self.p.count
+        self.n = n
+        self.h = num.h
+        self.dx = num.dx
+        self.support = QUINTIC_SUPPORT * self.h
+        self.reynolds = phys.reynolds
+        self.gx, self.gy = map(float, phys.gravity)
+        self.g_norm = math.hypot(self.gx, self.gy)
+        self.reduced_gravity = phys.gravity_form is GravityForm.reduced
+        self.reduce_x = self.reduced_gravity and not config.domain.periodic_x
+        self.reduce_y = self.reduced_gravity and not config.domain.periodic_y
+        self.rho_fluid = 1.0
+        self.rho_solid = phys.density_ratio
+        self.mu_fluid = 1.0
+        self.mu_solid = num.viscosity_ratio
+        self.scheme = properties.WHM if num.scheme is Scheme.WHM else properties.WAM
+        self.blend_density = num.blend_density
+        self.cfl = num.cfl
+        self.dt_max = num.dt_max
+        self.shift_coefficient = num.shifting
+        self.implicit = num.viscous is ViscousIntegration.implicit
+        self.use_predicted = num.operator_positions is OperatorPositions.predicted
+        self.mass_weights = num.projection_weights is ProjectionWeights.mass
+        self.transpose_term = num.viscous_gradient_transpose
+        self.contact_range = phys.contact_range
+        self.contact_stiffness = phys.contact_stiffness
+
+        self.nl = NeighborList(n, setup.box, self.support, num.neighbor_skin * self.h)
+        f = lambda: np.zeros(n)  # noqa: E731
+        self.x0, self.y0, self.xs, self.ys = f(), f(), f(), f()
+        self.u_old, self.v_old, self.us, self.vs = f(), f(), f(), f()
+        self.u_free, self.v_free = f(), f()
+        self.psi, self.chat, self.vol, self.a_tr = f(), f(), f(), f()
+        self.a_inv = np.zeros((n, 3))
+        self.singular = np.zeros(n, np.bool_)
+        self.mu, self.rho, self.rho_star, self.psi_star, self.kappa = f(), f(), f(), f(), f()
+        self.visc_x, self.visc_y, self.extra_x, self.extra_y = f(), f(), f(), f()
+        self.div, self.rhs, self.gpx, self.gpy = f(), f(), f(), f()
+        self.shift_x, self.shift_y = f(), f()
+        self.gx_eff, self.gy_eff = f(), f()
+        self.rhs_u, self.rhs_v = f(), f()
+        self.colour = (self.p.phase == SOLID).astype(np.float64)
+        self.is_wall = self.p.phase == WALL
+        self.movable = self.p.phase == FLUID
+        self.wall_u = np.where(self.is_wall, self.p.u, 0.0)
+        self.wall_v = np.where(self.is_wall, self.p.v, 0.0)
+        self.dirichlet = self.is_wall.copy()
+        self.wall_axis = setup.wall_axis
+        self.wall_plane = setup.wall_plane
+        self.beta_max = num.wall_extrapolation_limit
+        b = self.bodies
+        for k in range(b.count):
+            if not b.free[k]:
+                self.dirichlet[b.particles[b.start[k]:b.start[k + 1]]] = True
+        self.body_fx = np.zeros(b.count)
+        self.body_fy = np.zeros(b.count)
+        self.new_u = np.zeros(b.count)
+        self.new_v = np.zeros(b.count)
+        self.new_omega = np.zeros(b.count)
+        self.held = ~b.free
+        self.all_bodies = np.ones(b.count, np.bool_)
+        self._matrix_capacity = 0
+        self._ensure_matrix_capacity()
+
+        self.pressure_solver = SymmetricSolver(num.pressure_solver.value, num.pressure_tolerance,
+                                               num.pressure_max_iterations, singular=True, name="pressure")
+        self.viscous_solver = SymmetricSolver("cg", num.viscous_tolerance, num.viscous_max_iterations,
+                                              singular=False, name="implicit viscous")
+        self.timer = PhaseTimer()
+        self.pressure_iterations = 0
+        self.pressure_residual = 0.0
+        self.viscous_iterations = 0
+        self.singular_count = 0
+        self.mass = np.zeros(n)
+        self._initialise_mass()
+
+    # -- set-up ---------------------------------------------------------------------------------
+    def _initialise_mass(self):
+        """m_i = ρ_i⁰/ψ_i⁰ (METHOD.md §11)."""
+        self.nl.build(self.p.x, self.p.y)
+        op.number_density_and_colour(self.p.x, self.p.y, self.box, self.nl.start, self.nl.index, self.h,
+                                     self.colour, self.psi, self.chat)
+        self.mass[:] = self.p.rest_density / self.psi
+        self.refresh_fields(self.p.x, self.p.y)
+
+    def _ensure_matrix_capacity(self):
+        need = self.nl.index.shape[0] + self.n
+        if need > self._matrix_capacity:
+            self._matrix_capacity = need
+            self.mat_data = np.zeros(need)
+            self.mat_indices = np.zeros(need, np.int32)
+            self.mat_indptr = np.zeros(self.n + 1, np.int32)
+
+    def refresh_fields(self, x, y):
+        """ψ, ĉ, V, a_i⁻¹, μ, ρ at the given positions (neighbour list must be valid there)."""
+        s, ix = self.nl.start, self.nl.index
+        op.number_density_and_colour(x, y, self.box, s, ix, self.h, self.colour, self.psi, self.chat)
+        np.divide(1.0, self.psi, out=self.vol)
+        op.correction_tensor(x, y, self.box, s, ix, self.h, self.vol, self.a_inv, self.a_tr, self.singular)
+        properties.blend_viscosity(self.chat, self.mu_solid, self.mu_fluid, self.scheme, self.mu)
+        properties.density(self.mass, self.psi,
+                           self.p.rest_density, self.chat, self.rho_solid, self.rho_fluid, self.scheme,
+                           self.blend_density, self.rho)
+
+    # -- time step --------------------------------------------------------------------------------
+    def time_step(self) -> float:
+        """Δt = ξ min(h/|u|_max, ρ_min h² Re/μ_max, √(h/|g|)) (Eq. 18); the viscous limit is dropped
+        in implicit mode."""
+        limits = []
+        umax = _max_speed(self.p.u, self.p.v)
+        if umax > 0:
+            limits.append(self.h / umax)
+        if self.g_norm > 0:
+            limits.append(math.sqrt(self.h / self.g_norm))
+        if not self.implicit or not limits:
+            rho_min = float(self.rho.min())
+            mu_max = float(self.mu.max())
+            limits.append(rho_min * self.h * self.h * self.reynolds / mu_max)
+        dt = self.cfl * min(limits)
+        if self.dt_max is not None:
+            dt = min(dt, self.dt_max)
+        return dt
+
+    def _build_matrix(self, x, y, kappa):
+        self._ensure_matrix_capacity()
+        nnz = self.nl.pairs + self.n
+        op.assemble_laplacian_matrix(x, y, self.box, self.nl.start, self.nl.index, self.h, self.vol, kappa,
+                                     self.mat_data, self.mat_indices, self.mat_indptr)
+        return sp.csr_matrix((self.mat_data[:nnz], self.mat_indices[:nnz], self.mat_indptr), shape=(self.n, self.n))
+
+    def _place_bodies(self, ref_x, ref_y, theta, x, y):
+        b = self.bodies
+        if b.count:
+            rigid.place_rigid(b.start, b.particles, self.p.offset_x, self.p.offset_y, ref_x, ref_y, theta,
+                              self.box, x, y)
+
+    def advance(self, dt: float) -> None:
+        P = self.p
+        B = self.bodies
+        T = self.timer
+        x, y, u, v = P.x, P.y, P.u, P.v
+        self.u_old[:] = u
+        self.v_old[:] = v
+
+        # Eq. (20) at rⁿ
+        T.start("neighbours")
+        self.nl.update(x, y)
+        T.start("shifting")
+        umax = _max_speed(u, v)
+        if self.shift_coefficient > 0.0 and umax > 0.0:
+            shifting.shifting_displacement(x, y, self.box, self.nl.start, self.nl.index, self.support, self.movable,
+                                           self.shift_coefficient, umax, dt, self.shift_x, self.shift_y)
+        else:
+            self.shift_x[:] = 0.0
+            self.shift_y[:] = 0.0
+
+        # Eq. (19): predicted positions
+        _predict_positions(x, y, u, v, self.shift_x, self.shift_y, P.phase, dt, self.box, self.xs, self.ys)
+        if B.count:
+            self._place_bodies(B.ref_x + dt * B.u, B.ref_y + dt * B.v, B.theta + dt * B.omega, self.xs, self.ys)
+        px, py = (self.xs, self.ys) if self.use_predicted else (x, y)
+
+        T.start("neighbours")
+        self.nl.update(px, py)
+        s, ix = self.nl.start, self.nl.index
+
+        T.start("properties")
+        self.refresh_fields(px, py)
+        _effective_gravity(self.rho, self.gx, self.gy, self.rho_fluid, self.reduce_x, self.reduce_y,
+                           self.gx_eff, self.gy_eff)
+
+        # Eq. (21): viscous predictor
+        T.start("predictor")
+        if self.transpose_term:
+            op.viscous_transpose_force(px, py, self.box, s, ix, self.h, self.vol, self.a_inv, self.mu, u, v,
+                                       self.extra_x, self.extra_y)
+        if self.implicit:
+            self._implicit_predictor(px, py, dt)
+        else:
+            op.viscous_force(px, py, self.box, s, ix, self.h, self.vol, self.a_tr, self.mu, u, v,
+                             self.wall_axis, self.wall_plane, self.beta_max, self.visc_x, self.visc_y)
+            if self.transpose_term:
+                self.visc_x += self.extra_x
+                self.visc_y += self.extra_y
+            _explicit_predictor(u, v, self.visc_x, self.visc_y, self.rho, self.gx_eff, self.gy_eff, P.phase,
+                                self.wall_u, self.wall_v, self.reynolds, dt, self.us, self.vs)
+        # held bodies enter the pressure solve with their prescribed velocity, like walls
+        self.u_free[:] = self.us
+        self.v_free[:] = self.vs
+        if B.count:
+            ref_x = B.ref_x + dt * B.u if self.use_predicted else B.ref_x
+            ref_y = B.ref_y + dt * B.v if self.use_predicted else B.ref_y
+            rigid.set_rigid_velocities(px, py, B.start, B.particles, ref_x, ref_y, self.box, B.prescribed_u,
+                                       B.prescribed_v, B.prescribed_omega, self.held, self.us, self.vs)
+
+        # Eqs. (22)–(23)
+        T.start("pressure_assembly")
+        op.divergence(px, py, self.box, s, ix, self.h, self.vol, self.a_inv, self.us, self.vs, self.div)
+        _update_number_density(self.psi, self.div, dt, self.psi_star)
+        properties.density(self.mass, self.psi_star, P.rest_density, self.chat, self.rho_solid, self.rho_fluid,
+                           self.scheme, self.blend_density, self.rho_star)
+        np.divide(1.0, self.rho_star, out=self.kappa)
+        G = self._build_matrix(px, py, self.kappa)
+        _pressure_rhs(self.div, self.vol, self.a_tr, dt, self.rhs)
+
+        # Eq. (24)
+        T.start("pressure_solve")
+        try:
+            self.pressure_iterations, self.pressure_residual = self.pressure_solver.solve(G, self.rhs, P.p)
+        except SolverDidNotConverge as exc:
+            raise SimulationUnstable(str(exc)) from None
+
+        # Eq. (25)
+        T.start("correction")
+        op.gradient(px, py, self.box, s, ix, self.h, self.vol, self.a_inv, P.p, self.gpx, self.gpy)
+        _correct_velocity(self.u_free, self.v_free, self.gpx, self.gpy, self.rho_star, P.phase, dt, u, v)
+
+        # Eqs. (9)–(12) and the body diagnostics
+        T.start("rigid")
+        if B.count:
+            rigid.body_force(self.mass, u, v, self.u_old, self.v_old, dt, B.start, B.particles,
+                             self.body_fx, self.body_fy)
+            self._apply_contact(dt, u, v)
+            weights = self.rho_star * self.vol if self.mass_weights else self.vol
+            rigid.rigid_projection(px, py, u, v, weights, B.start, B.particles, ref_x, ref_y, self.box, B.free,
+                                   B.prescribed_u, B.prescribed_v, B.prescribed_omega,
+                                   self.new_u, self.new_v, self.new_omega)
+
+        # Eq. (26)
+        T.start("positions")
+        _final_positions(x, y, self.u_old, self.v_old, u, v, self.shift_x, self.shift_y, P.phase, dt, self.box)
+        if B.count:
+            B.ref_x += 0.5 * dt * (B.u + self.new_u)
+            B.ref_y += 0.5 * dt * (B.v + self.new_v)
+            B.theta += 0.5 * dt * (B.omega + self.new_omega)
+            B.u[:] = self.new_u
+            B.v[:] = self.new_v
+            B.omega[:] = self.new_omega
+            box = self.box_obj
+            if box.periodic_x:
+                B.ref_x[:] = box.lo_x + (B.ref_x - box.lo_x) % box.len_x
+            if box.periodic_y:
+                B.ref_y[:] = box.lo_y + (B.ref_y - box.lo_y) % box.len_y
+            self._place_bodies(B.ref_x, B.ref_y, B.theta, x, y)
+            rigid.set_rigid_velocities(x, y, B.start, B.particles, B.ref_x, B.ref_y, self.box, B.u, B.v, B.omega,
+                                       self.all_bodies, u, v)
+        T.start("checks")
+        self._check(dt)
+        T.stop()
+
+    def _implicit_predictor(self, px, py, dt):
+        """Backward Euler in the viscous term: (I − Δt/(Re ρ) L_μ) u* = uⁿ + Δt g (Eq. 21, implicit)."""
+        P = self.p
+        G = self._build_matrix(px, py, self.mu)
+        if not self.transpose_term:
+            self.extra_x[:] = 0.0
+            self.extra_y[:] = 0.0
+        _viscous_system(G.data, G.indptr, G.indices, self.dirichlet, self.rho, self.vol, self.a_tr, self.reynolds,
+                        dt, P.u, P.v, self.gx_eff, self.gy_eff, self.extra_x, self.extra_y, P.u, P.v,
+                        px, py, self.wall_axis, self.wall_plane, self.beta_max, self.rhs_u, self.rhs_v)
+        self.us[:] = P.u
+        self.vs[:] = P.v
+        try:
+            iu, _ = self.viscous_solver.solve(G, self.rhs_u, self.us)
+            iv, _ = self.viscous_solver.solve(G, self.rhs_v, self.vs)
+        except SolverDidNotConverge as exc:
+            raise SimulationUnstable(str(exc)) from None
+        self.viscous_iterations = iu + iv
+        if self.held.any():
+            # the force diagnostic of a held body needs its unconstrained predictor
+            op.viscous_force(px, py, self.box, self.nl.start, self.nl.index, self.h, self.vol, self.a_tr, self.mu,
+                             self.us, self.vs, self.wall_axis, self.wall_plane, self.beta_max,
+                             self.visc_x, self.visc_y)
+            B = self.bodies
+            for k in np.nonzero(self.held)[0]:
+                idx = B.particles[B.start[k]:B.start[k + 1]]
+                self.us[idx] = P.u[idx] + dt * (self.visc_x[idx] / (self.reynolds * self.rho[idx]) + self.gx_eff[idx])
+                self.vs[idx] = P.v[idx] + dt * (self.visc_y[idx] / (self.reynolds * self.rho[idx]) + self.gy_eff[idx])
+
+    def _apply_contact(self, dt, u, v):
+        B = self.bodies
+        if self.contact_range <= 0.0 or self.contact_stiffness <= 0.0 or B.count == 0:
+            return
+        fx, fy = rigid.contact_forces(B.ref_x, B.ref_y, B.radius, self.box, self.walls, self.contact_range,
+                                      self.contact_stiffness)
+        for k in range(B.count):
+            if not B.free[k] or (fx[k] == 0.0 and fy[k] == 0.0):
+                continue
+            idx = B.particles[B.start[k]:B.start[k + 1]]
+            m = float(np.sum(self.mass[idx]))
+            u[idx] += dt * fx[k] / m
+            v[idx] += dt * fy[k] / m
+
+    def _check(self, dt):
+        P = self.p
+        if not (_all_finite(P.u) and _all_finite(P.v) and _all_finite(P.x) and _all_finite(P.y)):
+            raise SimulationUnstable("non-finite velocity or position (NaN/inf)")
+        x0, x1, y0, y1 = self.fluid_bounds
+        tol = 0.5 * self.dx
+        n = _count_escaped(P.x, P.y, P.phase, x0 - tol, x1 + tol, y0 - tol, y1 + tol,
+                           self.box_obj.periodic_x, self.box_obj.periodic_y)
+        if n:
+            raise SimulationUnstable(f"{n} particles left the fluid domain through a wall")
+
+    # -- diagnostics ------------------------------------------------------------------------------
+    def reported_pressure(self) -> np.ndarray:
+        """Total pressure: with the reduced gravity form the hydrostatic part ρ_f g·(r − r_top) is added back."""
+        P = self.p
+        x0, x1, y0, y1 = self.fluid_bounds
+        out = P.p.copy()
+        if self.reduce_x and self.gx != 0.0:
+            out += self.rho_fluid * self.gx * (P.x - (x1 if self.gx < 0 else x0))
+        if self.reduce_y and self.gy != 0.0:
+            out += self.rho_fluid * self.gy * (P.y - (y1 if self.gy < 0 else y0))
+        return out
+
+    def kinetic_energy(self) -> float:
+        P = self.p
+        m = P.phase != WALL
+        return float(0.5 * np.sum(self.mass[m] * (P.u[m] ** 2 + P.v[m] ** 2)))
+
+    def max_divergence(self) -> float:
+        P = self.p
+        self.nl.update(P.x, P.y)
+        op.divergence(P.x, P.y, self.box, self.nl.start, self.nl.index, self.h, self.vol, self.a_inv, P.u, P.v,
+                      self.div)
+        m = P.phase == FLUID
+        return float(np.max(np.abs(self.div[m]))) if m.any() else 0.0
