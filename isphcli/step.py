@@ -193,8 +193,16 @@ class PhaseTimer:
         self._name = None
 
 
+def limit_blas_threads() -> None:
+    """Keep BLAS single-threaded: the step's parallelism is numba's (see isphcli/__init__.py)."""
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(1, user_api="blas")
+
+
 class StepSolver:
     def __init__(self, config: CaseConfig, setup: Setup):
+        limit_blas_threads()
         self.config = config
         num = config.numerics
         phys = config.physics
@@ -254,6 +262,7 @@ class StepSolver:
         self.wall_axis = setup.wall_axis
         self.wall_plane = setup.wall_plane
         self.beta_max = num.wall_extrapolation_limit
+        self.p_previous = np.zeros(n)
         b = self.bodies
         for k in range(b.count):
             if not b.free[k]:
@@ -297,13 +306,19 @@ class StepSolver:
             self.mat_indices = np.zeros(need, np.int32)
             self.mat_indptr = np.zeros(self.n + 1, np.int32)
 
-    def refresh_fields(self, x, y):
-        """ψ, ĉ, V, a_i⁻¹, μ, ρ at the given positions (neighbour list must be valid there)."""
+    def refresh_fields(self, x, y, with_viscous_force=False):
+        """ψ, ĉ, V, a_i⁻¹, μ, ρ at the given positions (neighbour list must be valid there); optionally
+        the explicit viscous force of the current velocities in the same pass as a_i."""
         s, ix = self.nl.start, self.nl.index
         op.number_density_and_colour(x, y, self.box, s, ix, self.h, self.colour, self.psi, self.chat)
         np.divide(1.0, self.psi, out=self.vol)
-        op.correction_tensor(x, y, self.box, s, ix, self.h, self.vol, self.a_inv, self.a_tr, self.singular)
         properties.blend_viscosity(self.chat, self.mu_solid, self.mu_fluid, self.scheme, self.mu)
+        if with_viscous_force:
+            op.correction_tensor_and_viscous_force(x, y, self.box, s, ix, self.h, self.vol, self.a_inv, self.a_tr,
+                                                   self.singular, self.mu, self.p.u, self.p.v, self.wall_axis,
+                                                   self.wall_plane, self.beta_max, self.visc_x, self.visc_y)
+        else:
+            op.correction_tensor(x, y, self.box, s, ix, self.h, self.vol, self.a_inv, self.a_tr, self.singular)
         properties.density(self.mass, self.psi,
                            self.p.rest_density, self.chat, self.rho_solid, self.rho_fluid, self.scheme,
                            self.blend_density, self.rho)
@@ -371,7 +386,7 @@ class StepSolver:
         s, ix = self.nl.start, self.nl.index
 
         T.start("properties")
-        self.refresh_fields(px, py)
+        self.refresh_fields(px, py, with_viscous_force=not self.implicit)
         _effective_gravity(self.rho, self.gx, self.gy, self.rho_fluid, self.reduce_x, self.reduce_y,
                            self.gx_eff, self.gy_eff)
 
@@ -383,8 +398,6 @@ class StepSolver:
         if self.implicit:
             self._implicit_predictor(px, py, dt)
         else:
-            op.viscous_force(px, py, self.box, s, ix, self.h, self.vol, self.a_tr, self.mu, u, v,
-                             self.wall_axis, self.wall_plane, self.beta_max, self.visc_x, self.visc_y)
             if self.transpose_term:
                 self.visc_x += self.extra_x
                 self.visc_y += self.extra_y
@@ -411,6 +424,10 @@ class StepSolver:
 
         # Eq. (24)
         T.start("pressure_solve")
+        # warm start from the linear extrapolation 2pⁿ − pⁿ⁻¹ of the last two pressures
+        np.subtract(2.0 * P.p, self.p_previous, out=self.gpx)
+        self.p_previous[:] = P.p
+        P.p[:] = self.gpx
         try:
             self.pressure_iterations, self.pressure_residual = self.pressure_solver.solve(G, self.rhs, P.p)
         except SolverDidNotConverge as exc:

@@ -33,7 +33,9 @@ def disc_rings(radius: float, dx: float) -> tuple[np.ndarray, np.ndarray]:
     ys = [0.0]
     for k in range(1, n + 1):
         count = int(round(2.0 * math.pi * k))
-        phase = 0.0 if k % 2 == 0 else math.pi / count
+        # rings start at the top (and alternate rings half a spacing on) so that the disc is mirror
+        # symmetric about its vertical axis, as the SDD set-up is
+        phase = 0.5 * math.pi + (0.0 if k % 2 == 0 else math.pi / count)
         t = phase + 2.0 * math.pi * np.arange(count) / count
         xs.extend((k * delta * np.cos(t)).tolist())
         ys.extend((k * delta * np.sin(t)).tolist())

@@ -14,38 +14,31 @@ CUBIC_SUPPORT = 2.0
 
 @njit(cache=True, inline="always")
 def quintic_w(r, h):
-    """Quintic spline W(r, h), α = 7/(478 π h²)."""
+    """Quintic spline W(r, h), α = 7/(478 π h²); written without branches, which the pair loops
+    would otherwise mispredict at every support boundary."""
     q = r / h
     alpha = 7.0 / (478.0 * math.pi * h * h)
-    if q >= 3.0:
-        return 0.0
-    t3 = 3.0 - q
-    w = t3 * t3 * t3 * t3 * t3
-    if q < 2.0:
-        t2 = 2.0 - q
-        w -= 6.0 * t2 * t2 * t2 * t2 * t2
-        if q < 1.0:
-            t1 = 1.0 - q
-            w += 15.0 * t1 * t1 * t1 * t1 * t1
-    return alpha * w
+    t3 = max(3.0 - q, 0.0)
+    t2 = max(2.0 - q, 0.0)
+    t1 = max(1.0 - q, 0.0)
+    t3sq = t3 * t3
+    t2sq = t2 * t2
+    t1sq = t1 * t1
+    return alpha * (t3sq * t3sq * t3 - 6.0 * t2sq * t2sq * t2 + 15.0 * t1sq * t1sq * t1)
 
 
 @njit(cache=True, inline="always")
 def quintic_dwdr(r, h):
-    """Radial derivative dW/dr of the quintic spline (≤ 0)."""
+    """Radial derivative dW/dr of the quintic spline (≤ 0), branch-free."""
     q = r / h
     alpha = 7.0 / (478.0 * math.pi * h * h)
-    if q >= 3.0:
-        return 0.0
-    t3 = 3.0 - q
-    d = -5.0 * t3 * t3 * t3 * t3
-    if q < 2.0:
-        t2 = 2.0 - q
-        d += 30.0 * t2 * t2 * t2 * t2
-        if q < 1.0:
-            t1 = 1.0 - q
-            d -= 75.0 * t1 * t1 * t1 * t1
-    return alpha * d / h
+    t3 = max(3.0 - q, 0.0)
+    t2 = max(2.0 - q, 0.0)
+    t1 = max(1.0 - q, 0.0)
+    t3sq = t3 * t3
+    t2sq = t2 * t2
+    t1sq = t1 * t1
+    return alpha * (-5.0 * t3sq * t3sq + 30.0 * t2sq * t2sq - 75.0 * t1sq * t1sq) / h
 
 
 @njit(cache=True, inline="always")

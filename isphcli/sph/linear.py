@@ -68,6 +68,46 @@ def _jacobi(data, indices, indptr, b, x, tmp, resid, tol, bnorm, max_iter, check
     return it, rel
 
 
+@njit(cache=True)
+def filtered_matrix(data, indices, indptr, theta):
+    """Sparser copy of a symmetric matrix with non-positive off-diagonals, for building the AMG hierarchy:
+    off-diagonal a_ij is kept when |a_ij| ≥ θ √(m_i m_j), m_i the largest off-diagonal magnitude of row i
+    (a symmetric criterion), and a dropped entry is added to the diagonal so that row sums (zero for a
+    graph Laplacian) are preserved. The diagonal stays the first entry of each row."""
+    n = indptr.shape[0] - 1
+    rowmax = np.zeros(n)
+    for i in range(n):
+        m = 0.0
+        for k in range(indptr[i] + 1, indptr[i + 1]):
+            m = max(m, abs(data[k]))
+        rowmax[i] = m
+    counts = np.zeros(n + 1, np.int64)
+    for i in range(n):
+        c = 1
+        for k in range(indptr[i] + 1, indptr[i + 1]):
+            j = indices[k]
+            if abs(data[k]) >= theta * math.sqrt(rowmax[i] * rowmax[j]):
+                c += 1
+        counts[i + 1] = counts[i] + c
+    out_data = np.empty(counts[n])
+    out_indices = np.empty(counts[n], np.int32)
+    for i in range(n):
+        w = counts[i]
+        out_indices[w] = i
+        diag = data[indptr[i]]
+        w += 1
+        for k in range(indptr[i] + 1, indptr[i + 1]):
+            j = indices[k]
+            if abs(data[k]) >= theta * math.sqrt(rowmax[i] * rowmax[j]):
+                out_data[w] = data[k]
+                out_indices[w] = j
+                w += 1
+            else:
+                diag += data[k]
+        out_data[counts[i]] = diag
+    return out_data, out_indices, counts.astype(np.int32)
+
+
 class SymmetricSolver:
     """Solves A x = b for a symmetric positive (semi-)definite CSR matrix, warm-started.
 
@@ -75,7 +115,8 @@ class SymmetricSolver:
     domain): the right-hand side is projected onto the range and the mean of x is set to zero.
     """
 
-    def __init__(self, method: str, tol: float, max_iter: int, singular: bool, name: str):
+    def __init__(self, method: str, tol: float, max_iter: int, singular: bool, name: str,
+                 filter_theta: float = 0.2):
         if method not in ("cg", "jacobi"):
             raise ValueError(f"unknown solver {method!r}; allowed: cg, jacobi")
         self.method = method
@@ -83,6 +124,7 @@ class SymmetricSolver:
         self.max_iter = max_iter
         self.singular = singular
         self.name = name
+        self.filter_theta = filter_theta
         self._hierarchy = None
         self._iterations_after_setup = None
         self.setups = 0
@@ -95,10 +137,17 @@ class SymmetricSolver:
         import pyamg
 
         if self._hierarchy is None or force or self._hierarchy.levels[0].A.shape != A.shape:
-            kw = dict(symmetry="hermitian", max_coarse=200, keep=False)
+            # The hierarchy is built on a sparser copy of A (a quarter of its entries for the SPH
+            # Laplacian at h = Δx): each V-cycle then costs a few matrix-vector products of A, and the
+            # conjugate gradients on A itself keep the full accuracy.
+            fd, fi, fp = filtered_matrix(A.data, A.indices, A.indptr, self.filter_theta)
+            F = sp.csr_matrix((fd, fi, fp), shape=A.shape)
+            kw = dict(symmetry="hermitian", max_coarse=200, keep=False,
+                      presmoother=("gauss_seidel", {"sweep": "forward"}),
+                      postsmoother=("gauss_seidel", {"sweep": "backward"}))
             if self.singular:
                 kw["B"] = np.ones((A.shape[0], 1))
-            self._hierarchy = pyamg.smoothed_aggregation_solver(A, **kw)
+            self._hierarchy = pyamg.smoothed_aggregation_solver(F, **kw)
             self._iterations_after_setup = None
             self.setups += 1
         return self._hierarchy.aspreconditioner(cycle="V")

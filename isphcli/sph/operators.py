@@ -42,6 +42,53 @@ def number_density_and_colour(x, y, box, start, index, h, colour, psi, colour_sm
         colour_smoothed[i] = num / den
 
 
+@njit(cache=True, inline="always")
+def laplacian_pair_factor(r, h):
+    """F_ij = r_ij·∇_i W_ij / (r_ij² + η²) of Eq. (15) (≤ 0)."""
+    return quintic_dwdr(r, h) * r / (r * r + ETA2_FACTOR * h * h)
+
+
+@njit(cache=True, inline="always")
+def harmonic_mean(a, b):
+    """κ_ij = 2 κ_i κ_j / (κ_i + κ_j) (Eq. 16)."""
+    return 2.0 * a * b / (a + b)
+
+
+@njit(cache=True, inline="always")
+def wall_extrapolation(xi, yi, xj, yj, wall_axis_j, wall_plane_j, beta_max):
+    """Morris-type factor β for a pair (i off the wall, j a wall particle): the wall particle carries the
+    velocity u_w − (d_j/d_i)(u_i − u_w) extrapolated through the no-slip plane, so that
+    u_i − u_j = β (u_i − u_w) with β = min(β_max, 1 + d_j/d_i). β = 1 for any other pair."""
+    if wall_axis_j < 0:
+        return 1.0
+    if wall_axis_j == 0:
+        di = abs(xi - wall_plane_j)
+        dj = abs(xj - wall_plane_j)
+    else:
+        di = abs(yi - wall_plane_j)
+        dj = abs(yj - wall_plane_j)
+    if di <= 0.0:
+        return beta_max
+    return min(beta_max, 1.0 + dj / di)
+
+
+@njit(cache=True, inline="always")
+def _store_inverse(i, axx, axy, ayy, a_inv, a_trace, singular):
+    tr = axx + ayy
+    det = axx * ayy - axy * axy
+    a_trace[i] = tr if tr > 0.0 else float(DIM)
+    if tr > 0.0 and det > SINGULAR_DETERMINANT * (0.5 * tr) ** 2:
+        a_inv[i, 0] = ayy / det
+        a_inv[i, 1] = -axy / det
+        a_inv[i, 2] = axx / det
+        singular[i] = False
+    else:
+        a_inv[i, 0] = 1.0
+        a_inv[i, 1] = 0.0
+        a_inv[i, 2] = 1.0
+        singular[i] = True
+
+
 @njit(cache=True, parallel=True)
 def correction_tensor(x, y, box, start, index, h, volume, a_inv, a_trace, singular):
     """Inverse of a_i^{αβ} = Σ_j V_j (x_j − x_i)^α ∂W_ij/∂x_i^β (Eq. 17), stored as (xx, xy, yy).
@@ -65,19 +112,43 @@ def correction_tensor(x, y, box, start, index, h, volume, a_inv, a_trace, singul
             axx += f * dx * dx
             axy += f * dx * dy
             ayy += f * dy * dy
-        tr = axx + ayy
-        det = axx * ayy - axy * axy
-        a_trace[i] = tr if tr > 0.0 else float(DIM)
-        if tr > 0.0 and det > SINGULAR_DETERMINANT * (0.5 * tr) ** 2:
-            a_inv[i, 0] = ayy / det
-            a_inv[i, 1] = -axy / det
-            a_inv[i, 2] = axx / det
-            singular[i] = False
-        else:
-            a_inv[i, 0] = 1.0
-            a_inv[i, 1] = 0.0
-            a_inv[i, 2] = 1.0
-            singular[i] = True
+        _store_inverse(i, axx, axy, ayy, a_inv, a_trace, singular)
+
+
+@njit(cache=True, parallel=True)
+def correction_tensor_and_viscous_force(x, y, box, start, index, h, volume, a_inv, a_trace, singular, mu, u, v,
+                                        wall_axis, wall_plane, beta_max, out_x, out_y):
+    """``correction_tensor`` (Eq. 17) and ``viscous_force`` (Eq. 14) fused into one neighbour pass:
+    the viscous sum needs tr a_i only as a final scale."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        axx = 0.0
+        axy = 0.0
+        ayy = 0.0
+        sx = 0.0
+        sy = 0.0
+        own_wall = wall_axis[i] >= 0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            dx = minimum_image(x[i] - x[j], len_x, per_x)
+            dy = minimum_image(y[i] - y[j], len_y, per_y)
+            r = math.sqrt(dx * dx + dy * dy)
+            if r <= 0.0:
+                continue
+            dw = quintic_dwdr(r, h)
+            f = -volume[j] * dw / r
+            axx += f * dx * dx
+            axy += f * dx * dy
+            ayy += f * dy * dy
+            c = volume[j] * harmonic_mean(mu[i], mu[j]) * dw * r / (r * r + ETA2_FACTOR * h * h)
+            if not own_wall:
+                c *= wall_extrapolation(x[i], y[i], x[j], y[j], wall_axis[j], wall_plane[j], beta_max)
+            sx += c * (u[i] - u[j])
+            sy += c * (v[i] - v[j])
+        _store_inverse(i, axx, axy, ayy, a_inv, a_trace, singular)
+        scale = 2.0 * DIM / a_trace[i]
+        out_x[i] = scale * sx
+        out_y[i] = scale * sy
 
 
 @njit(cache=True, parallel=True)
@@ -127,18 +198,6 @@ def divergence(x, y, box, start, index, h, volume, a_inv, u, v, div):
         div[i] = bxx * a_inv[i, 0] + bxy * a_inv[i, 1] + byx * a_inv[i, 1] + byy * a_inv[i, 2]
 
 
-@njit(cache=True, inline="always")
-def laplacian_pair_factor(r, h):
-    """F_ij = r_ij·∇_i W_ij / (r_ij² + η²) of Eq. (15) (≤ 0)."""
-    return quintic_dwdr(r, h) * r / (r * r + ETA2_FACTOR * h * h)
-
-
-@njit(cache=True, inline="always")
-def harmonic_mean(a, b):
-    """κ_ij = 2 κ_i κ_j / (κ_i + κ_j) (Eq. 16)."""
-    return 2.0 * a * b / (a + b)
-
-
 @njit(cache=True, parallel=True)
 def laplacian(x, y, box, start, index, h, volume, a_trace, kappa, f, out):
     """[∇·(κ∇f)]_i = (2d/tr a_i) Σ_j V_j κ_ij (f_i − f_j) F_ij (Eq. 15)."""
@@ -154,24 +213,6 @@ def laplacian(x, y, box, start, index, h, volume, a_trace, kappa, f, out):
                 continue
             s += volume[j] * harmonic_mean(kappa[i], kappa[j]) * (f[i] - f[j]) * laplacian_pair_factor(r, h)
         out[i] = 2.0 * DIM / a_trace[i] * s
-
-
-@njit(cache=True, inline="always")
-def wall_extrapolation(xi, yi, xj, yj, wall_axis_j, wall_plane_j, beta_max):
-    """Morris-type factor β for a pair (i off the wall, j a wall particle): the wall particle carries the
-    velocity u_w − (d_j/d_i)(u_i − u_w) extrapolated through the no-slip plane, so that
-    u_i − u_j = β (u_i − u_w) with β = min(β_max, 1 + d_j/d_i). β = 1 for any other pair."""
-    if wall_axis_j < 0:
-        return 1.0
-    if wall_axis_j == 0:
-        di = abs(xi - wall_plane_j)
-        dj = abs(xj - wall_plane_j)
-    else:
-        di = abs(yi - wall_plane_j)
-        dj = abs(yj - wall_plane_j)
-    if di <= 0.0:
-        return beta_max
-    return min(beta_max, 1.0 + dj / di)
 
 
 @njit(cache=True, parallel=True)

@@ -1,0 +1,135 @@
+"""Cost of one ISPH step on the SDD domain at D/Δx = 18 (144 × 432 fluid sites plus walls, a disc making
+the viscosity field non-uniform), for each pressure solver.
+
+    python benchmarks/step_cost.py [--steps 200] [--jacobi-steps 10] [--resolution 18] [--json]
+
+Prints particles, steps, wall time per step, particle-steps per second, pair interactions per second of
+the heaviest neighbour pass, the share of each phase, numba compile time and peak memory per particle.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _peak_rss_bytes() -> int:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
+
+def measure(solver_name: str, steps: int, resolution: float, viscous: str, threads: int | None) -> dict:
+    import numba
+
+    from isphcli.cases.builders import build
+    from isphcli.config.models import CaseConfig
+    from isphcli.sph import operators as op
+    from isphcli.step import StepSolver
+
+    if threads:
+        numba.set_num_threads(threads)
+    raw = yaml.safe_load((ROOT / "configs" / "sdd.yaml").read_text())
+    raw["numerics"].update(resolution=resolution, pressure_solver=solver_name, viscous=viscous,
+                           pressure_max_iterations=200000)
+    config = CaseConfig.model_validate(raw)
+    rss_before = _peak_rss_bytes()
+    setup = build(config)
+    solver = StepSolver(config, setup)
+    n = solver.n
+
+    t0 = time.perf_counter()
+    solver.advance(solver.time_step())  # compiles (or loads from the cache) every kernel
+    first = time.perf_counter() - t0
+    solver.timer.totals.clear()
+    iterations = []
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        solver.advance(solver.time_step())
+        iterations.append(solver.pressure_iterations)
+    wall = time.perf_counter() - t0
+    per_step = wall / steps
+    compile_s = max(0.0, first - per_step)
+
+    # heaviest neighbour pass: the viscous sum (two components, harmonic pair means, wall extrapolation)
+    P = solver.p
+    s, ix = solver.nl.start, solver.nl.index
+    args = (P.x, P.y, solver.box, s, ix, solver.h, solver.vol, solver.a_tr, solver.mu, P.u, P.v,
+            solver.wall_axis, solver.wall_plane, solver.beta_max, solver.visc_x, solver.visc_y)
+    op.viscous_force(*args)
+    reps = 20
+    t1 = time.perf_counter()
+    for _ in range(reps):
+        op.viscous_force(*args)
+    pass_s = (time.perf_counter() - t1) / reps
+    pairs = solver.nl.pairs
+
+    totals = dict(solver.timer.totals)
+    total = sum(totals.values())
+    return {
+        "solver": solver_name,
+        "viscous": viscous,
+        "threads": numba.get_num_threads(),
+        "particles": n,
+        "pairs": pairs,
+        "steps": steps,
+        "wall_time_s": wall,
+        "ms_per_step": 1e3 * per_step,
+        "particle_steps_per_s": n / per_step,
+        "pair_interactions_per_s": pairs / pass_s,
+        "pressure_iterations_mean": float(np.mean(iterations)),
+        "pressure_preconditioner_setups": solver.pressure_solver.setups,
+        "neighbour_builds": solver.nl.builds,
+        "compile_time_s": compile_s,
+        "phases": {k: v / total for k, v in sorted(totals.items(), key=lambda kv: -kv[1])},
+        "peak_rss_bytes": _peak_rss_bytes(),
+        "peak_rss_bytes_per_particle": (_peak_rss_bytes() - rss_before) / n,
+    }
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--steps", type=int, default=200, help="timed steps with the Krylov solver")
+    ap.add_argument("--jacobi-steps", type=int, default=10, help="timed steps with the Jacobi solver (0 skips it)")
+    ap.add_argument("--resolution", type=float, default=18.0, help="particles per disc diameter")
+    ap.add_argument("--viscous", default="explicit", choices=["explicit", "implicit"])
+    ap.add_argument("--threads", type=int, default=None)
+    ap.add_argument("--json", action="store_true", help="one JSON object per solver")
+    args = ap.parse_args(argv)
+    runs = [("cg", args.steps)]
+    if args.jacobi_steps > 0:
+        runs.append(("jacobi", args.jacobi_steps))
+    for name, steps in runs:
+        r = measure(name, steps, args.resolution, args.viscous, args.threads)
+        if args.json:
+            print(json.dumps(r))
+            continue
+        print(f"pressure solver {r['solver']} (viscous {r['viscous']}, {r['threads']} threads)")
+        print(f"  particles                {r['particles']:>12,d}")
+        print(f"  neighbour pairs          {r['pairs']:>12,d}")
+        print(f"  steps                    {r['steps']:>12d}")
+        print(f"  wall time                {r['wall_time_s']:>12.2f} s")
+        print(f"  per step                 {r['ms_per_step']:>12.1f} ms")
+        print(f"  particle-steps / s       {r['particle_steps_per_s']:>12.3e}")
+        print(f"  pair interactions / s    {r['pair_interactions_per_s']:>12.3e}  (viscous pass)")
+        print(f"  pressure iterations      {r['pressure_iterations_mean']:>12.1f}  (mean per step)")
+        print(f"  AMG set-ups              {r['pressure_preconditioner_setups']:>12d}")
+        print(f"  neighbour builds         {r['neighbour_builds']:>12d}")
+        print(f"  numba compile / load     {r['compile_time_s']:>12.2f} s")
+        print(f"  peak RSS / particle      {r['peak_rss_bytes_per_particle']:>12.0f} B  (peak RSS {r['peak_rss_bytes'] / 2**20:.0f} MiB)")
+        print("  phase shares:")
+        for k, v in r["phases"].items():
+            print(f"    {k:<22s} {100 * v:6.1f} %")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.path.insert(0, str(ROOT))
+    sys.exit(main())
