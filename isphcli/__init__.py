@@ -8,4 +8,8 @@ import os as _os
 for _var in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "OMP_NUM_THREADS"):
     _os.environ.setdefault(_var, "1")
 
+# numba's OpenMP layer was measured at ~8 ms per parallel region on a loaded 2-core machine against
+# ~50 µs for its own work-queue layer; a step makes about 20 such regions.
+_os.environ.setdefault("NUMBA_THREADING_LAYER", "workqueue")
+
 __version__ = "0.1.0"

@@ -19,7 +19,7 @@ import scipy.sparse as sp
 from numba import njit, prange
 
 from .cases.builders import Setup
-from .config.models import CaseConfig, GravityForm, OperatorPositions, ProjectionWeights, Scheme, ViscousIntegration
+from .config.models import CaseConfig, GravityForm, LaplacianNormalisation, OperatorPositions, ProjectionWeights, Scheme, ViscousIntegration
 from .particles import FLUID, SOLID, WALL
 from .sph import operators as op
 from .sph import properties, rigid, shifting
@@ -262,6 +262,7 @@ class StepSolver:
         self.wall_axis = setup.wall_axis
         self.wall_plane = setup.wall_plane
         self.beta_max = num.wall_extrapolation_limit
+        self.by_moment = num.laplacian_normalisation is LaplacianNormalisation.second_moment
         self.p_previous = np.zeros(n)
         b = self.bodies
         for k in range(b.count):
@@ -314,11 +315,13 @@ class StepSolver:
         np.divide(1.0, self.psi, out=self.vol)
         properties.blend_viscosity(self.chat, self.mu_solid, self.mu_fluid, self.scheme, self.mu)
         if with_viscous_force:
-            op.correction_tensor_and_viscous_force(x, y, self.box, s, ix, self.h, self.vol, self.a_inv, self.a_tr,
+            op.correction_tensor_and_viscous_force(x, y, self.box, s, ix, self.h, self.vol, self.by_moment,
+                                                   self.a_inv, self.a_tr,
                                                    self.singular, self.mu, self.p.u, self.p.v, self.wall_axis,
                                                    self.wall_plane, self.beta_max, self.visc_x, self.visc_y)
         else:
-            op.correction_tensor(x, y, self.box, s, ix, self.h, self.vol, self.a_inv, self.a_tr, self.singular)
+            op.correction_tensor(x, y, self.box, s, ix, self.h, self.vol, self.by_moment, self.a_inv, self.a_tr,
+                                 self.singular)
         properties.density(self.mass, self.psi,
                            self.p.rest_density, self.chat, self.rho_solid, self.rho_fluid, self.scheme,
                            self.blend_density, self.rho)

@@ -67,6 +67,11 @@ class OperatorPositions(str, Enum):
     current = "current"
 
 
+class LaplacianNormalisation(str, Enum):
+    correction_tensor = "correction_tensor"
+    second_moment = "second_moment"
+
+
 class BodyShape(str, Enum):
     disc = "disc"
     ellipse = "ellipse"
@@ -180,6 +185,11 @@ class Numerics(_Strict):
     )
     wall_layers: int | None = _field(
         None, "layers of wall particles; default ⌈3h/Δx⌉ (full kernel support)", ge=1
+    )
+    laplacian_normalisation: LaplacianNormalisation = _field(
+        LaplacianNormalisation.second_moment,
+        "normalisation of the Laplacian of Eq. (15): 2d/tr a_i with a_i of Eq. (17) (as written), or 2d/m_i with "
+        "the regularised second moment m_i = Σ V_j (−W') r³/(r² + η²), exact for quadratic fields on any lattice",
     )
     wall_extrapolation_limit: float = _field(
         8.0,

@@ -73,10 +73,14 @@ def wall_extrapolation(xi, yi, xj, yj, wall_axis_j, wall_plane_j, beta_max):
 
 
 @njit(cache=True, inline="always")
-def _store_inverse(i, axx, axy, ayy, a_inv, a_trace, singular):
+def _store_inverse(i, axx, axy, ayy, moment, by_moment, a_inv, a_trace, singular):
+    """Store a_i⁻¹ and the Laplacian normalisation trace: tr a_i (Eq. 15 as written) or, with
+    ``by_moment``, the regularised second moment m_i = Σ_j V_j (−W'_ij) r_ij³/(r_ij² + η²), for which the
+    operator of Eq. (15) returns exactly 2d for f = |r − r_i|² whatever the neighbourhood."""
     tr = axx + ayy
     det = axx * ayy - axy * axy
-    a_trace[i] = tr if tr > 0.0 else float(DIM)
+    norm = moment if by_moment else tr
+    a_trace[i] = norm if norm > 0.0 else float(DIM)
     if tr > 0.0 and det > SINGULAR_DETERMINANT * (0.5 * tr) ** 2:
         a_inv[i, 0] = ayy / det
         a_inv[i, 1] = -axy / det
@@ -90,7 +94,7 @@ def _store_inverse(i, axx, axy, ayy, a_inv, a_trace, singular):
 
 
 @njit(cache=True, parallel=True)
-def correction_tensor(x, y, box, start, index, h, volume, a_inv, a_trace, singular):
+def correction_tensor(x, y, box, start, index, h, volume, by_moment, a_inv, a_trace, singular):
     """Inverse of a_i^{αβ} = Σ_j V_j (x_j − x_i)^α ∂W_ij/∂x_i^β (Eq. 17), stored as (xx, xy, yy).
 
     a_i is symmetric (an outer product of r_ij with itself). Where it is near singular the
@@ -101,6 +105,7 @@ def correction_tensor(x, y, box, start, index, h, volume, a_inv, a_trace, singul
         axx = 0.0
         axy = 0.0
         ayy = 0.0
+        moment = 0.0
         for k in range(start[i], start[i + 1]):
             j = index[k]
             dx = minimum_image(x[i] - x[j], len_x, per_x)
@@ -112,12 +117,13 @@ def correction_tensor(x, y, box, start, index, h, volume, a_inv, a_trace, singul
             axx += f * dx * dx
             axy += f * dx * dy
             ayy += f * dy * dy
-        _store_inverse(i, axx, axy, ayy, a_inv, a_trace, singular)
+            moment += f * r ** 4 / (r * r + ETA2_FACTOR * h * h)
+        _store_inverse(i, axx, axy, ayy, moment, by_moment, a_inv, a_trace, singular)
 
 
 @njit(cache=True, parallel=True)
-def correction_tensor_and_viscous_force(x, y, box, start, index, h, volume, a_inv, a_trace, singular, mu, u, v,
-                                        wall_axis, wall_plane, beta_max, out_x, out_y):
+def correction_tensor_and_viscous_force(x, y, box, start, index, h, volume, by_moment, a_inv, a_trace, singular,
+                                        mu, u, v, wall_axis, wall_plane, beta_max, out_x, out_y):
     """``correction_tensor`` (Eq. 17) and ``viscous_force`` (Eq. 14) fused into one neighbour pass:
     the viscous sum needs tr a_i only as a final scale."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
@@ -125,6 +131,7 @@ def correction_tensor_and_viscous_force(x, y, box, start, index, h, volume, a_in
         axx = 0.0
         axy = 0.0
         ayy = 0.0
+        moment = 0.0
         sx = 0.0
         sy = 0.0
         own_wall = wall_axis[i] >= 0
@@ -140,12 +147,13 @@ def correction_tensor_and_viscous_force(x, y, box, start, index, h, volume, a_in
             axx += f * dx * dx
             axy += f * dx * dy
             ayy += f * dy * dy
+            moment += f * r ** 4 / (r * r + ETA2_FACTOR * h * h)
             c = volume[j] * harmonic_mean(mu[i], mu[j]) * dw * r / (r * r + ETA2_FACTOR * h * h)
             if not own_wall:
                 c *= wall_extrapolation(x[i], y[i], x[j], y[j], wall_axis[j], wall_plane[j], beta_max)
             sx += c * (u[i] - u[j])
             sy += c * (v[i] - v[j])
-        _store_inverse(i, axx, axy, ayy, a_inv, a_trace, singular)
+        _store_inverse(i, axx, axy, ayy, moment, by_moment, a_inv, a_trace, singular)
         scale = 2.0 * DIM / a_trace[i]
         out_x[i] = scale * sx
         out_y[i] = scale * sy

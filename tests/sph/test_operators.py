@@ -6,7 +6,7 @@ import pytest
 from isphcli.sph import operators as op
 
 
-def _setup(make_lattice, make_neighbours, n=30, ratio=1.0, jitter=0.2, periodic=False):
+def _setup(make_lattice, make_neighbours, n=30, ratio=1.0, jitter=0.2, periodic=False, by_moment=False):
     dx = 1.0 / n
     h = ratio * dx
     x, y = make_lattice(n, dx, jitter=jitter, periodic=periodic)
@@ -19,7 +19,7 @@ def _setup(make_lattice, make_neighbours, n=30, ratio=1.0, jitter=0.2, periodic=
     a_inv = np.empty((N, 3))
     tr = np.empty(N)
     sing = np.zeros(N, np.bool_)
-    op.correction_tensor(x, y, box, nl.start, nl.index, h, vol, a_inv, tr, sing)
+    op.correction_tensor(x, y, box, nl.start, nl.index, h, vol, by_moment, a_inv, tr, sing)
     # particles whose support lies fully inside the patch
     inner = (x > 3 * h + 2 * dx) & (x < 1 - 3 * h - 2 * dx) & (y > 3 * h + 2 * dx) & (y < 1 - 3 * h - 2 * dx)
     if periodic:
@@ -60,6 +60,21 @@ def test_laplacian_of_quadratic_on_a_lattice(make_lattice, make_neighbours, rati
     err = np.abs(out[s["inner"]] - 4.0) / 4.0
     # the remaining 0.7–0.9 % is the η² = 0.01 h² regularisation of Eq. (15)
     assert err.max() < 0.01, err.max()
+
+
+@pytest.mark.parametrize("ratio", [1.0, 1.33, 1.5])
+def test_second_moment_normalisation_is_exact_for_quadratics(make_lattice, make_neighbours, ratio):
+    """With m_i in place of tr a_i (numerics.laplacian_normalisation = second_moment) the Laplacian of
+    x² + y² is 4 to round-off on a lattice, the η² regularisation included."""
+    s = _setup(make_lattice, make_neighbours, n=40, ratio=ratio, jitter=0.0, by_moment=True)
+    f = s["x"] ** 2 + s["y"] ** 2
+    out = np.empty_like(f)
+    op.laplacian(s["x"], s["y"], s["box"], s["nl"].start, s["nl"].index, s["h"], s["vol"], s["tr"],
+                 np.ones_like(f), f, out)
+    # particles whose neighbours all have full supports too (uniform V_j)
+    m = 6 * s["h"] + 1.0 / 40
+    deep = (s["x"] > m) & (s["x"] < 1 - m) & (s["y"] > m) & (s["y"] < 1 - m)
+    assert np.max(np.abs(out[deep] - 4.0)) < 1e-9
 
 
 def test_laplacian_on_a_perturbed_lattice_is_first_order_in_disorder(make_lattice, make_neighbours):
@@ -115,7 +130,7 @@ def test_harmonic_mean_operator_conserves_flux_across_a_jump(make_lattice, make_
     f[free] = spl.spsolve(G[free][:, free].tocsc(), -G[free][:, ~free] @ exact[~free])
     assert np.abs(f - exact)[free].max() < (0.005 if offset == 0 else 0.025)
     a_inv = np.empty((N, 3))
-    op.correction_tensor(x, y, box, nl.start, nl.index, h, vol, a_inv, np.empty(N), np.zeros(N, np.bool_))
+    op.correction_tensor(x, y, box, nl.start, nl.index, h, vol, False, a_inv, np.empty(N), np.zeros(N, np.bool_))
     gx = np.empty(N)
     op.gradient(x, y, box, nl.start, nl.index, h, vol, a_inv, f, gx, np.empty(N))
     flux_lo = -np.mean(k_lo * gx[(x > 0.2) & (x < 0.4)])

@@ -1,0 +1,39 @@
+"""Run a config from configs/ with dotted overrides, straight through the simulation API."""
+
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from isphcli.config.models import CaseConfig
+from isphcli.simulation import run_simulation
+
+CONFIGS = Path(__file__).resolve().parents[2] / "configs"
+
+
+def load(name: str, **overrides) -> CaseConfig:
+    raw = yaml.safe_load((CONFIGS / f"{name}.yaml").read_text())
+    for dotted, value in overrides.items():
+        node = raw
+        keys = dotted.split("__")
+        for k in keys[:-1]:
+            node = node.setdefault(k, {})
+        node[keys[-1]] = value
+    return CaseConfig.model_validate(raw)
+
+
+def run(name: str, **overrides):
+    record = run_simulation(load(name, **overrides))
+    assert record.status == "completed", record.status
+    return record
+
+
+def frame_at(record, t):
+    k = int(np.argmin(np.abs(np.asarray(record.frame_time) - t)))
+    assert abs(record.frame_time[k] - t) < 1e-9, (record.frame_time[k], t)
+    return k
+
+
+def observed_order(errors, resolutions):
+    return [float(np.log(errors[i] / errors[i + 1]) / np.log(resolutions[i + 1] / resolutions[i]))
+            for i in range(len(errors) - 1)]
