@@ -15,9 +15,9 @@ def load(name: str, **overrides) -> CaseConfig:
     raw = yaml.safe_load((CONFIGS / f"{name}.yaml").read_text())
     for dotted, value in overrides.items():
         node = raw
-        keys = dotted.split("__")
+        keys = [int(k) if k.isdigit() else k for k in dotted.split("__")]
         for k in keys[:-1]:
-            node = node.setdefault(k, {})
+            node = node[k] if isinstance(k, int) else node.setdefault(k, {})
         node[keys[-1]] = value
     return CaseConfig.model_validate(raw)
 

@@ -1,0 +1,58 @@
+"""Bodies in the ISPH step: buoyancy, rest, symmetry, rigidity, WHM/WAM agreement, an SDD smoke run."""
+
+import numpy as np
+import pytest
+
+from isphcli.simulation import run_simulation
+from tests.validation.runner import load
+
+QUICK = dict(numerics__resolution=8, numerics__viscous="implicit", output__particle_frames=False)
+
+
+def test_held_disc_feels_its_buoyant_weight():
+    cfg = load("sdd", numerics__resolution=12, numerics__viscous="implicit", time__end=1.0, time__interval=0.5,
+               domain__height=8.0, output__particle_frames=False, bodies__0__motion="fixed",
+               bodies__0__center=[4.0, 4.0])
+    rec = run_simulation(cfg)
+    assert rec.status == "completed"
+    fy = np.asarray(rec.body_fy)[-1, 0]
+    buoyant_weight = -(1.25 - 1.0) * 1.0 * np.pi * 0.5 ** 2
+    print("held disc force", fy, "buoyant weight", buoyant_weight, "rel", fy / buoyant_weight - 1)
+    assert fy == pytest.approx(buoyant_weight, rel=0.01)
+    assert abs(np.asarray(rec.body_fx)[-1, 0]) < 1e-6
+
+
+def test_neutrally_buoyant_disc_stays_at_rest():
+    rec = run_simulation(load("sdd", physics__density_ratio=1.0, time__end=2.0, **QUICK))
+    assert rec.status == "completed"
+    speed = np.hypot(np.asarray(rec.body_u), np.asarray(rec.body_v))
+    assert speed.max() < 1e-10
+    assert np.abs(np.asarray(rec.body_y)[:, 0] - 16.0).max() < 1e-10
+
+
+def test_sdd_smoke_symmetry_and_rigidity():
+    cfg = load("sdd", time__end=3.0, output__particle_frames=True, time__frame_interval=1.5,
+               **{k: v for k, v in QUICK.items() if k != "output__particle_frames"})
+    rec = run_simulation(cfg)
+    assert rec.status == "completed"
+    y = np.asarray(rec.body_y)[:, 0]
+    v = np.asarray(rec.body_v)[:, 0]
+    # released from rest it accelerates downwards, never upwards
+    assert y[-1] < 16.0 - 0.2 and np.all(np.diff(v) < 1e-12)
+    # the set-up is mirror symmetric about x = 4: the disc stays on it and does not spin
+    # (to the level set by the linear solvers' tolerance, since AMG aggregates are not mirror symmetric)
+    assert np.abs(np.asarray(rec.body_x)[:, 0] - 4.0).max() < 1e-7
+    assert np.abs(np.asarray(rec.body_omega)[:, 0]).max() < 1e-7
+    solid = rec.particle_phase == 1
+    d = [np.hypot(px[solid][:, None] - px[solid][None], py[solid][:, None] - py[solid][None])
+         for px, py in zip(rec.particle_x, rec.particle_y)]
+    assert max(np.abs(dk - d[0]).max() for dk in d) < 1e-12
+
+
+def test_whm_and_wam_agree_without_contrast():
+    base = dict(physics__density_ratio=1.0, numerics__viscosity_ratio=1.0, time__end=0.5,
+                bodies__0__velocity=[0.0, -0.3], **QUICK)
+    a = run_simulation(load("sdd", numerics__scheme="WHM", **base))
+    b = run_simulation(load("sdd", numerics__scheme="WAM", **base))
+    assert np.allclose(np.asarray(a.body_y), np.asarray(b.body_y), rtol=0, atol=1e-12)
+    assert np.allclose(np.asarray(a.body_v), np.asarray(b.body_v), rtol=0, atol=1e-12)
