@@ -1,0 +1,220 @@
+"""The ``isph`` command line: parses arguments, calls one function per command, maps outcomes to exit codes.
+
+Exit codes (CONTRACT.md): 0 done; 1 the simulation failed or was interrupted, and the run file holds
+what it had; 2 bad input (config, arguments, unreadable file, unwritable output), with a message naming
+the file, the key and what is allowed, and nothing written.
+
+The solver (numba) is imported only inside ``run``, after the input has been checked, so that
+``validate`` and every error path answer in a fraction of a second.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import importlib
+import os
+import signal
+import sys
+import tempfile
+import threading
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+from .config.loading import (ConfigError, Study, load_any, load_case, parse_set_options, resolved_yaml,
+                             config_hash)
+
+EXIT_DONE, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+app = typer.Typer(
+    name="isph",
+    help="Incompressible SPH for rigid bodies in viscous fluid (Tofighi et al., J. Comput. Phys. 297, 2015).",
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+
+
+def _fail(error: Exception | str) -> typer.Exit:
+    """Print a user error on stderr and return the exit for bad input (raise it)."""
+    print(f"error: {error}", file=sys.stderr)
+    return typer.Exit(EXIT_BAD_INPUT)
+
+
+# ------------------------------------------------------------------------------------------- output
+
+
+def default_output_path(config_path: Path, configured: str | None) -> Path:
+    """``output.path`` of the config if set, else ``<config stem>.nc``; relative paths from the working directory."""
+    return Path(configured) if configured else Path.cwd() / f"{config_path.stem}.nc"
+
+
+def check_output_path(path: Path, *, origin: str) -> None:
+    """Fail before any work when the run file could not be written at ``path``.
+
+    Probed by creating (and removing) a file the way the writer will, in the same directory: permission
+    bits alone do not tell (a root user, a read-only mount).
+    """
+    label = f"{origin} {path}"
+    if path.is_dir():
+        raise ConfigError(label, "", "is a directory; give a file name such as run.nc")
+    parent = path.parent
+    if not parent.exists():
+        raise ConfigError(label, "", f"the directory {parent} does not exist", hint="create it first, or choose another -o")
+    if not parent.is_dir():
+        raise ConfigError(label, "", f"{parent} is not a directory")
+    try:
+        fd, probe = tempfile.mkstemp(dir=parent, prefix=f".{path.stem}.", suffix=".nc.tmp")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise ConfigError(label, "", f"cannot write in {parent}: {exc.strerror or exc}",
+                          hint="choose a writable directory with -o") from None
+
+
+def _rescue_paths(path: Path) -> list[Path]:
+    stamp = _dt.datetime.now().strftime("%Y%m%dT%H%M%S")
+    name = f"{path.stem}.rescued-{stamp}.nc"
+    return [path, Path.cwd() / name, Path(tempfile.gettempdir()) / name]
+
+
+def _write_or_rescue(record, config, path: Path, reporter) -> Path | None:
+    """Write the run file; if that fails after a long run, try beside the working directory and in /tmp."""
+    from .output.runfile import write_run_file
+
+    for candidate in _rescue_paths(path):
+        try:
+            return write_run_file(record, config, candidate)
+        except OSError as exc:
+            reporter.note(f"isph run: could not write {candidate}: {exc.strerror or exc}")
+    return None
+
+
+# ------------------------------------------------------------------------------------------ signals
+
+
+class StopRequest:
+    """Ctrl-C (SIGINT) or SIGTERM asks the simulation to stop after its current step and keep what it has.
+
+    A second Ctrl-C abandons the run at once, without a run file.
+    """
+
+    def __init__(self, reporter):
+        self._event = threading.Event()
+        self._reporter = reporter
+        self._previous: dict = {}
+
+    def __call__(self) -> bool:
+        return self._event.is_set()
+
+    def _handle(self, signum, frame):
+        if self._event.is_set():
+            signal.signal(signal.SIGINT, signal.default_int_handler)
+            raise KeyboardInterrupt
+        self._event.set()
+        self._reporter.note("isph run: stop requested; finishing the current step and writing the run file "
+                            "(Ctrl-C again abandons the run without writing)")
+
+    def __enter__(self):
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            self._previous[sig] = signal.signal(sig, self._handle)
+        return self
+
+    def __exit__(self, *exc):
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+        return False
+
+
+# ------------------------------------------------------------------------------------------ commands
+
+
+def _set_threads(threads: int | None) -> None:
+    if threads is None:
+        return  # numba's default, which honours NUMBA_NUM_THREADS
+    import numba
+
+    limit = numba.config.NUMBA_NUM_THREADS
+    if threads > limit:
+        raise ConfigError("--threads", "", f"{threads} is more than the {limit} threads available",
+                          hint=f"allowed: 1 to {limit} (raise the limit with NUMBA_NUM_THREADS)")
+    numba.set_num_threads(threads)
+
+
+@app.command()
+def run(
+    config: str = typer.Argument(..., metavar="CONFIG", help="case config file (YAML)"),
+    output: Optional[str] = typer.Option(None, "-o", "--output", metavar="OUT.nc",
+                                         help="run file to write [default: output.path, or <config stem>.nc here]"),
+    set_: Optional[List[str]] = typer.Option(None, "--set", metavar="KEY=VALUE",
+                                             help="override a config key, e.g. --set numerics.viscosity_ratio=100"),
+    threads: Optional[int] = typer.Option(None, "--threads", min=1, help="numba threads [default: NUMBA_NUM_THREADS]"),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="only a start and an end line, no live progress"),
+) -> None:
+    """Run one simulation and write its run file (NetCDF-4)."""
+    from .progress import RunReporter
+
+    config_path = Path(config)
+    try:
+        case = load_case(config_path, parse_set_options(set_))
+        if output is not None:
+            out_path, origin = Path(output), "-o"
+        else:
+            out_path, origin = default_output_path(config_path, case.output.path), "output path"
+        check_output_path(out_path, origin=origin)
+        _set_threads(threads)
+        simulation = importlib.import_module("isphcli.simulation")
+        try:
+            setup = simulation.describe_setup(case)
+        except NotImplementedError as exc:
+            raise ConfigError(config_path, "case", f"{case.case.value!r} cannot be run by this version: {exc}") from None
+    except ConfigError as exc:
+        raise _fail(exc) from None
+
+    reporter = RunReporter(quiet=quiet)
+    reporter.start(config_path=config_path, config=case, setup=setup, output_path=out_path)
+    try:
+        with StopRequest(reporter) as stop:
+            with reporter:
+                record = simulation.run_simulation(case, progress=reporter.update, should_stop=stop)
+            # Still inside StopRequest: a Ctrl-C now does not cut the write short (a second one would).
+            written = _write_or_rescue(record, case, out_path, reporter)
+    except KeyboardInterrupt:
+        print("isph run: abandoned by a second Ctrl-C; no run file written", file=sys.stderr)
+        raise typer.Exit(130) from None
+    reporter.finish(record, written)
+    if written is None:
+        raise typer.Exit(EXIT_FAILED)
+    raise typer.Exit(EXIT_DONE if record.status == "completed" else EXIT_FAILED)
+
+
+@app.command()
+def validate(
+    path: str = typer.Argument(..., metavar="CONFIG_OR_STUDY", help="case config or study file (YAML)"),
+) -> None:
+    """Check a case config or a study and print the resolved config(s), every default filled in."""
+    try:
+        loaded = load_any(path)
+    except ConfigError as exc:
+        raise _fail(exc) from None
+    if isinstance(loaded, Study):
+        for case in loaded.cases:
+            sys.stdout.write(f"--- # case {case.case_id}, config_hash {config_hash(case.config)}\n")
+            sys.stdout.write(resolved_yaml(case.config))
+        print(f"ok: {path}: study {loaded.name!r}, {len(loaded.cases)} case(s) from {loaded.base_path}: "
+              + ", ".join(c.case_id for c in loaded.cases), file=sys.stderr)
+    else:
+        sys.stdout.write(resolved_yaml(loaded))
+        groups = ", ".join(f"{k} = {v:.6g}" for k, v in loaded.dimensionless_groups().items())
+        print(f"ok: {path}: case {loaded.case.value}, {len(loaded.bodies)} body(ies), {groups}; "
+              f"config_hash {config_hash(loaded)}", file=sys.stderr)
+
+
+def main() -> None:
+    app(prog_name="isph")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,205 @@
+"""The run file: one simulation's body series, solver diagnostics and particle snapshots as NetCDF-4.
+
+The layout is fixed by CONTRACT.md ("Run file"). The file is written under a temporary name in the
+target directory and renamed when complete, so a crash or a full disk never leaves a half-written file
+under the final name, and an older file of the same name survives until the new one is whole.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__
+from ..config.loading import config_hash, resolved_yaml
+from ..config.models import CaseConfig
+from ..record import RunRecord
+
+# What a reader may rely on (CONTRACT.md); read_run_file checks these.
+REQUIRED_VARIABLES = (
+    "time", "body", "body_x", "body_y", "body_u", "body_v", "body_omega", "body_theta", "dt",
+    "pressure_iterations", "pressure_residual", "frame_time", "particle_x", "particle_y", "particle_u",
+    "particle_v", "particle_p", "particle_phase", "particle_body",
+)
+REQUIRED_ATTRIBUTES = ("case", "config", "isph_version", "created", "status", "steps", "wall_time_s", "particles")
+
+F8, I4 = np.float64, np.int32
+# Sampled series, named as in RunRecord: name -> (one value per body?, dtype, units, long name, required)
+_SERIES = {
+    "body_x": (True, F8, "L", "x of the centre of mass", True),
+    "body_y": (True, F8, "L", "y of the centre of mass", True),
+    "body_u": (True, F8, "U", "x-velocity of the centre of mass", True),
+    "body_v": (True, F8, "U", "y-velocity of the centre of mass", True),
+    "body_omega": (True, F8, "U/L", "angular velocity, counter-clockwise positive", True),
+    "body_theta": (True, F8, "rad", "orientation, counter-clockwise from the initial orientation", True),
+    "body_fx": (True, F8, "rho_f U^2 L", "x-force on the body (hydrodynamic and body force)", False),
+    "body_fy": (True, F8, "rho_f U^2 L", "y-force on the body (hydrodynamic and body force)", False),
+    "dt": (False, F8, "L/U", "time step in use at the sample", True),
+    "pressure_iterations": (False, I4, "1", "iterations of the pressure solve at the sample's step", True),
+    "pressure_residual": (False, F8, "1", "relative residual of the pressure solve at the sample's step", True),
+    "viscous_iterations": (False, I4, "1", "iterations of the implicit viscous solve (0 when explicit)", False),
+    "kinetic_energy": (False, F8, "rho_f U^2 L^2", "fluid kinetic energy, sum of m |u|^2 / 2", False),
+    "max_divergence": (False, F8, "U/L", "largest |div u| over fluid particles after the correction", False),
+}
+_PARTICLE_FIELDS = {
+    "particle_x": ("L", "particle x"),
+    "particle_y": ("L", "particle y"),
+    "particle_u": ("U", "particle x-velocity"),
+    "particle_v": ("U", "particle y-velocity"),
+    "particle_p": ("rho_f U^2", "particle pressure"),
+}
+
+
+class RunFileError(Exception):
+    """A file that is missing, unreadable, truncated or not an isph run file; the message names it."""
+
+
+def _series(values: list, n: int, width: int | None, dtype) -> np.ndarray:
+    shape = (n,) if width is None else (n, width)
+    if n == 0:
+        return np.zeros(shape, dtype=dtype)
+    return np.asarray(values[:n], dtype=dtype).reshape(shape)
+
+
+def _attr_value(value):
+    """NetCDF attributes hold text, numbers and flat numeric arrays; anything else goes in as text."""
+    if isinstance(value, bool):
+        return int(value)
+    if isinstance(value, (int, float, str, np.integer, np.floating)):
+        return value
+    if isinstance(value, (list, tuple, np.ndarray)) and all(isinstance(v, (int, float, np.number)) for v in value):
+        return np.asarray(value)
+    return str(value)
+
+
+def build_dataset(record: RunRecord, config: CaseConfig):
+    """The run file's content as an ``xarray.Dataset`` (nothing written)."""
+    import xarray as xr
+
+    n_body = len(record.body_names)
+    n_particle = record.particles
+    # A run stopped in the middle of taking a sample may have some series one entry longer than the
+    # others; keep the samples every required series has.
+    n_time = min(len(record.time), *(len(getattr(record, n)) for n, spec in _SERIES.items() if spec[-1]))
+    keep_frames = config.output.particle_frames
+    n_frame = min(len(record.frame_time), *(len(getattr(record, n)) for n in _PARTICLE_FIELDS)) if keep_frames else 0
+
+    data_vars = {}
+    for name, (per_body, dtype, units, long_name, required) in _SERIES.items():
+        values = getattr(record, name)
+        if not required and len(values) < n_time:
+            continue  # an extra the solver did not fill
+        dims = ("time", "body") if per_body else ("time",)
+        data_vars[name] = (dims, _series(values, n_time, n_body if per_body else None, dtype),
+                           {"units": units, "long_name": long_name})
+    for name, (units, long_name) in _PARTICLE_FIELDS.items():
+        data_vars[name] = (("frame", "particle"), _series(getattr(record, name), n_frame, n_particle, np.float64),
+                           {"units": units, "long_name": long_name})
+    data_vars["particle_phase"] = (("particle",), np.asarray(record.particle_phase, dtype=np.int8),
+                                   {"long_name": "phase", "flag_values": np.array([0, 1, 2], dtype=np.int8),
+                                    "flag_meanings": "fluid solid wall"})
+    data_vars["particle_body"] = (("particle",), np.asarray(record.particle_body, dtype=np.int32),
+                                  {"long_name": "index into body, -1 for fluid and wall"})
+
+    coords = {
+        "time": ("time", _series(record.time, n_time, None, np.float64),
+                 {"units": "L/U", "long_name": "dimensionless time of the sample"}),
+        "body": ("body", np.array(record.body_names, dtype=object), {"long_name": "body name"}),
+        "frame_time": ("frame", _series(record.frame_time, n_frame, None, np.float64),
+                       {"units": "L/U", "long_name": "time of the particle snapshot"}),
+    }
+
+    wall = float(record.wall_time_s)
+    attrs = {
+        "case": config.case.value,
+        "title": config.title,
+        "config": resolved_yaml(config),
+        "config_hash": config_hash(config),
+        "isph_version": __version__,
+        "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "status": record.status,
+        "steps": int(record.steps),
+        "wall_time_s": wall,
+        "compile_time_s": float(record.compile_time_s),
+        "particles": int(n_particle),
+        "bodies": n_body,
+    }
+    for name, value in config.dimensionless_groups().items():
+        attrs[name] = float(value)
+    for phase, seconds in (record.phase_times_s or {}).items():
+        attrs[f"phase_time_s_{phase}"] = float(seconds)
+    # What the solver adds (settings it derived, counters) goes in beside; the values above come from
+    # the config and the record and win, a differing solver value is kept under a prefixed name.
+    for key, value in record.attrs.items():
+        if value is None:
+            continue
+        value = _attr_value(value)
+        if key not in attrs:
+            attrs[key] = value
+        elif key not in ("config", "case") and str(attrs[key]) != str(value):
+            attrs[f"solver_{key}"] = value
+    stepping = wall - float(record.compile_time_s)
+    if record.steps and stepping > 0:
+        attrs.setdefault("particle_steps_per_s", n_particle * record.steps / stepping)
+    return xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)
+
+
+def _encoding(ds, compress: bool) -> dict:
+    encoding = {}
+    for name, var in ds.variables.items():
+        if var.dtype.kind in "fiu" and var.size > 0 and compress:
+            encoding[name] = {"zlib": True, "complevel": 4}
+        if var.dtype.kind == "i" or name in ("particle_phase", "particle_body"):
+            encoding.setdefault(name, {})["_FillValue"] = None
+    return encoding
+
+
+def write_run_file(record: RunRecord, config: CaseConfig, path: str | os.PathLike) -> Path:
+    """Write ``record`` as a run file at ``path``, atomically; returns the path.
+
+    Zero samples or zero frames still give a valid file (dimensions of length 0).
+    """
+    path = Path(path)
+    ds = build_dataset(record, config)
+    fd, tmp_name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".nc.tmp")
+    os.close(fd)
+    tmp = Path(tmp_name)
+    try:
+        ds.to_netcdf(tmp, mode="w", format="NETCDF4", engine="netcdf4",
+                     encoding=_encoding(ds, config.output.compression))
+        with open(tmp, "rb+") as f:
+            os.fsync(f.fileno())  # on disk before the rename makes it visible
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the file the usual permissions
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
+
+
+def read_run_file(path: str | os.PathLike):
+    """Open a run file as an ``xarray.Dataset`` (lazily); ``RunFileError`` naming the file if it is not one."""
+    import xarray as xr
+
+    path = Path(path)
+    if not path.exists():
+        raise RunFileError(f"{path}: no such file")
+    if path.is_dir():
+        raise RunFileError(f"{path}: is a directory, not a run file")
+    try:
+        ds = xr.open_dataset(path, engine="netcdf4")
+    except Exception as exc:  # netCDF4/HDF5 raise OSError, ValueError or RuntimeError for bad files
+        raise RunFileError(f"{path}: not a readable NetCDF-4 file (corrupt or truncated?): {exc}") from None
+    missing_vars = [v for v in REQUIRED_VARIABLES if v not in ds.variables]
+    missing_attrs = [a for a in REQUIRED_ATTRIBUTES if a not in ds.attrs]
+    if missing_vars or missing_attrs:
+        ds.close()
+        what = ", ".join(missing_vars + [f"attribute {a}" for a in missing_attrs])
+        raise RunFileError(f"{path}: not an isph run file (missing {what})")
+    return ds

@@ -1,0 +1,175 @@
+"""What ``isph run`` shows while it works: a start-up summary, live progress, an end summary.
+
+Everything goes to standard error, so standard output stays free for data. On a terminal the progress
+is a live bar; with ``--quiet``, or when standard error is not a terminal (a batch job's log), only one
+start line and one end line are printed, each complete on its own.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn
+from rich.table import Table
+
+from .config.models import CaseConfig
+from .record import ProgressInfo, RunRecord
+
+
+def format_duration(seconds: float) -> str:
+    if seconds is None or not math.isfinite(seconds):
+        return "?"
+    seconds = max(0.0, seconds)
+    if seconds < 60:
+        return f"{seconds:.1f} s"
+    minutes, s = divmod(int(round(seconds)), 60)
+    hours, m = divmod(minutes, 60)
+    return f"{hours}:{m:02d}:{s:02d}" if hours else f"{m}:{s:02d}"
+
+
+def _rate(value: float) -> str:
+    return f"{value:.3g}" if value and math.isfinite(value) else "?"
+
+
+def particle_steps_per_s(record: RunRecord) -> float:
+    stepping = record.wall_time_s - record.compile_time_s
+    return record.particles * record.steps / stepping if record.steps and stepping > 0 else float("nan")
+
+
+def total_particles(setup: dict) -> int | None:
+    """Particle count from ``describe_setup``'s dict: a number, or a mapping of counts by phase."""
+    value = setup.get("particles")
+    if isinstance(value, dict):
+        return int(sum(v for v in value.values() if isinstance(v, (int, float))))
+    if isinstance(value, (int, float)):
+        return int(value)
+    return None
+
+
+def _flat_items(mapping: dict, prefix: str = ""):
+    for key, value in mapping.items():
+        if isinstance(value, dict):
+            yield from _flat_items(value, f"{prefix}{key}.")
+        else:
+            yield f"{prefix}{key}", value
+
+
+def _show(value) -> str:
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    if isinstance(value, int) and not isinstance(value, bool):
+        return f"{value:,}"
+    if isinstance(value, (list, tuple)):
+        return "(" + ", ".join(_show(v) for v in value) + ")"
+    return str(value)
+
+
+def final_positions(record: RunRecord) -> str:
+    if not record.time:
+        return "no samples"
+    t = record.time[-1]
+    parts = [f"{name} ({record.body_x[-1][k]:.4f}, {record.body_y[-1][k]:.4f})"
+             for k, name in enumerate(record.body_names)]
+    return f"at t = {t:.4g}: " + (", ".join(parts) if parts else "no bodies")
+
+
+class RunReporter:
+    """Progress callback and summaries for one run; use as a context manager around the simulation."""
+
+    def __init__(self, *, quiet: bool = False, console: Console | None = None):
+        self.console = console or Console(stderr=True, highlight=False)
+        self.live = not quiet and self.console.is_terminal
+        self._progress: Progress | None = None
+        self._task = None
+        self._end = "?"
+
+    def _line(self, text: str) -> None:
+        self.console.print(text, markup=False, highlight=False, soft_wrap=True)
+
+    # -- start
+    def start(self, *, config_path: Path, config: CaseConfig, setup: dict, output_path: Path) -> None:
+        self._end = f"{config.time.end:g}"
+        n = total_particles(setup)
+        count = f"{n:,} particles, " if n is not None else ""
+        self._line(f"isph run: {config.case.value} from {config_path}: {count}t_end = {config.time.end:g}, "
+                   f"scheme {config.numerics.scheme.value}, λ_μ = {config.numerics.viscosity_ratio:g}, "
+                   f"D/Δx = {config.numerics.resolution:g} -> {output_path}")
+        if not self.live:
+            return
+        table = Table(title="set-up", title_justify="left", show_header=False, box=None, pad_edge=False)
+        table.add_column(style="bold")
+        table.add_column()
+        for key, value in _flat_items(setup):
+            table.add_row(key, _show(value))
+        for key, value in config.dimensionless_groups().items():
+            table.add_row(key, _show(value))
+        self.console.print(table)
+
+    # -- progress
+    def __enter__(self):
+        if self.live:
+            self._progress = Progress(
+                TextColumn("{task.description}"),
+                BarColumn(),
+                TextColumn("t = {task.fields[t]} / {task.fields[end]}"),
+                TextColumn("step {task.fields[step]}"),
+                TextColumn("dt {task.fields[dt]}"),
+                TextColumn("{task.fields[rate]} particle-steps/s"),
+                TextColumn("ETA {task.fields[eta]}"),
+                console=self.console, auto_refresh=False, transient=False,
+            )
+            self._progress.start()
+            self._task = self._progress.add_task("compiling, then stepping", total=1.0, t="0", end=self._end,
+                                                 step="0", dt="?", rate="?", eta="?")
+            self._progress.refresh()
+        return self
+
+    def __exit__(self, *exc):
+        if self._progress is not None:
+            self._progress.stop()
+            self._progress = None
+        return False
+
+    def update(self, info: ProgressInfo) -> None:
+        if self._progress is None:
+            return
+        self._progress.update(
+            self._task, description="running", completed=info.fraction,
+            t=f"{info.time:.4g}", end=f"{info.end_time:g}", step=f"{info.step:,}", dt=f"{info.dt:.3g}",
+            rate=_rate(info.particle_steps_per_s), eta=format_duration(info.eta_s),
+        )
+        self._progress.refresh()
+
+    def note(self, text: str) -> None:
+        """A message in the middle of a run (Ctrl-C received, ...), printed above the live bar."""
+        self._line(text)
+
+    # -- end
+    def finish(self, record: RunRecord, output_path: Path | None) -> None:
+        where = str(output_path) if output_path else "NOT WRITTEN"
+        rate = particle_steps_per_s(record)
+        if not self.live:
+            self._line(f"isph run: {record.status}: {record.steps:,} steps, wall {format_duration(record.wall_time_s)}"
+                       f" (compile {format_duration(record.compile_time_s)}), {_rate(rate)} particle-steps/s; "
+                       f"{final_positions(record)} -> {where}")
+            return
+        table = Table(title="result", title_justify="left", show_header=False, box=None, pad_edge=False)
+        table.add_column(style="bold")
+        table.add_column()
+        table.add_row("status", record.status)
+        table.add_row("steps", f"{record.steps:,}")
+        table.add_row("simulated time", f"{record.time[-1]:.6g}" if record.time else "-")
+        table.add_row("wall time", format_duration(record.wall_time_s))
+        table.add_row("of which compile", format_duration(record.compile_time_s))
+        table.add_row("particle-steps/s", _rate(rate))
+        for phase, seconds in (record.phase_times_s or {}).items():
+            table.add_row(f"time in {phase}", format_duration(seconds))
+        for k, name in enumerate(record.body_names):
+            if record.time:
+                table.add_row(f"{name} final", f"x = {record.body_x[-1][k]:.5f}, y = {record.body_y[-1][k]:.5f}, "
+                                               f"u = {record.body_u[-1][k]:.5f}, v = {record.body_v[-1][k]:.5f}")
+        table.add_row("run file", where)
+        self.console.print(table)
+
