@@ -154,8 +154,6 @@ def run(
     quiet: bool = typer.Option(False, "--quiet", "-q", help="only a start and an end line, no live progress"),
 ) -> None:
     """Run one simulation and write its run file (NetCDF-4)."""
-    from .progress import RunReporter
-
     config_path = Path(config)
     try:
         case = load_case(config_path, parse_set_options(set_))
@@ -172,6 +170,8 @@ def run(
             raise ConfigError(config_path, "case", f"{case.case.value!r} cannot be run by this version: {exc}") from None
     except ConfigError as exc:
         raise _fail(exc) from None
+
+    from .progress import RunReporter
 
     reporter = RunReporter(quiet=quiet)
     reporter.start(config_path=config_path, config=case, setup=setup, output_path=out_path)
