@@ -147,10 +147,10 @@ def _set_threads(threads: int | None) -> None:
 def run(
     config: str = typer.Argument(..., metavar="CONFIG", help="case config file (YAML)"),
     output: Optional[str] = typer.Option(None, "-o", "--output", metavar="OUT.nc",
-                                         help="run file to write [default: output.path, or <config stem>.nc here]"),
+                                         help="run file to write (default: output.path of the config, else <config stem>.nc here)"),
     set_: Optional[List[str]] = typer.Option(None, "--set", metavar="KEY=VALUE",
                                              help="override a config key, e.g. --set numerics.viscosity_ratio=100"),
-    threads: Optional[int] = typer.Option(None, "--threads", min=1, help="numba threads [default: NUMBA_NUM_THREADS]"),
+    threads: Optional[int] = typer.Option(None, "--threads", min=1, help="numba threads (default: NUMBA_NUM_THREADS)"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="only a start and an end line, no live progress"),
 ) -> None:
     """Run one simulation and write its run file (NetCDF-4)."""
@@ -192,9 +192,10 @@ def run(
 
 @app.command()
 def validate(
-    path: str = typer.Argument(..., metavar="CONFIG_OR_STUDY", help="case config or study file (YAML)"),
+    config_or_study: str = typer.Argument(..., metavar="CONFIG_OR_STUDY", help="case config or study file (YAML)"),
 ) -> None:
     """Check a case config or a study and print the resolved config(s), every default filled in."""
+    path = config_or_study
     try:
         loaded = load_any(path)
     except ConfigError as exc:
