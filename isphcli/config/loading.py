@@ -57,7 +57,7 @@ class ConfigError(Exception):
 # ----------------------------------------------------------------------------------- the key space
 
 
-def _strip_optional(annotation):
+def strip_optional(annotation):
     """``X | None`` -> ``X``; anything else unchanged."""
     if typing.get_origin(annotation) in (Union, types.UnionType):
         args = [a for a in typing.get_args(annotation) if a is not type(None)]
@@ -66,7 +66,7 @@ def _strip_optional(annotation):
     return annotation
 
 
-def _is_model(annotation) -> bool:
+def is_model(annotation) -> bool:
     return isinstance(annotation, type) and issubclass(annotation, BaseModel)
 
 
@@ -76,7 +76,7 @@ def _field_keys(model: type[BaseModel]) -> list[str]:
 
 def describe_allowed(annotation) -> str | None:
     """Allowed values of an enum or literal annotation, as 'a, b, c'; None for other types."""
-    annotation = _strip_optional(annotation)
+    annotation = strip_optional(annotation)
     if isinstance(annotation, type) and issubclass(annotation, Enum):
         return ", ".join(str(m.value) for m in annotation)
     if typing.get_origin(annotation) is Literal:
@@ -88,8 +88,8 @@ def _annotation_at(root: type[BaseModel], loc: tuple) -> Any:
     """The annotation reached by following ``loc`` from ``root``; None when the path leaves the schema."""
     annotation: Any = root
     for part in loc:
-        annotation = _strip_optional(annotation)
-        if _is_model(annotation):
+        annotation = strip_optional(annotation)
+        if is_model(annotation):
             field = annotation.model_fields.get(str(part))
             if field is None:
                 return None
@@ -107,10 +107,10 @@ def all_keys(model: type[BaseModel] = CaseConfig, prefix: str = "") -> list[str]
     keys = []
     for name, field in model.model_fields.items():
         key = f"{prefix}{name}"
-        annotation = _strip_optional(field.annotation)
-        if _is_model(annotation):
+        annotation = strip_optional(field.annotation)
+        if is_model(annotation):
             keys += all_keys(annotation, key + ".")
-        elif typing.get_origin(annotation) is list and _is_model(typing.get_args(annotation)[0]):
+        elif typing.get_origin(annotation) is list and is_model(typing.get_args(annotation)[0]):
             keys.append(key)
             keys += all_keys(typing.get_args(annotation)[0], key + ".0.")
         else:
@@ -125,8 +125,8 @@ def _suggest_key(root: type[BaseModel], loc: tuple) -> str | None:
     failing that a key elsewhere with the same or a close last part (``viscosity_ratio`` -> ``numerics.…``).
     """
     *parents, unknown = [str(p) for p in loc]
-    owner = _strip_optional(_annotation_at(root, tuple(parents)))
-    if _is_model(owner):
+    owner = strip_optional(_annotation_at(root, tuple(parents)))
+    if is_model(owner):
         near = difflib.get_close_matches(unknown, _field_keys(owner), n=1, cutoff=0.6)
         if near:
             return ".".join([*parents, near[0]])
@@ -142,10 +142,10 @@ def _suggest_key(root: type[BaseModel], loc: tuple) -> str | None:
 def _unknown_key_error(file, root, loc: tuple, line=None, source="") -> ConfigError:
     key = ".".join(str(p) for p in loc)
     suggestion = _suggest_key(root, loc)
-    owner = _strip_optional(_annotation_at(root, tuple(loc[:-1])))
+    owner = strip_optional(_annotation_at(root, tuple(loc[:-1])))
     if suggestion:
         hint = f"did you mean '{suggestion}'?"
-    elif _is_model(owner):
+    elif is_model(owner):
         where = ".".join(str(p) for p in loc[:-1]) or "the top level"
         hint = f"valid keys of {where}: {', '.join(_field_keys(owner))}"
     else:
@@ -260,9 +260,9 @@ def apply_overrides(data: dict, overrides: dict[str, Any], *, file=None, root: t
         annotation: Any = root
         for depth, part in enumerate(parts):
             last = depth == len(parts) - 1
-            annotation = _strip_optional(annotation)
+            annotation = strip_optional(annotation)
             loc = tuple(parts[: depth + 1])
-            if _is_model(annotation):
+            if is_model(annotation):
                 if part not in annotation.model_fields:
                     raise _unknown_key_error(file, root, loc, source=source)
                 annotation = annotation.model_fields[part].annotation
@@ -272,7 +272,7 @@ def apply_overrides(data: dict, overrides: dict[str, Any], *, file=None, root: t
                     node[part] = value
                 else:
                     if node.get(part) is None:
-                        node[part] = {} if _is_model(_strip_optional(annotation)) else None
+                        node[part] = {} if is_model(strip_optional(annotation)) else None
                     if node[part] is None:
                         raise ConfigError(file, ".".join(loc), f"is not set, so it has no item {parts[depth + 1]!r}"
                                           f"{source}")
@@ -351,7 +351,7 @@ def _error_from_pydantic(err: dict, *, file, root: type[BaseModel], doc: _YamlDo
         message, hint = f"{value} is out of range{source}", f"must be {bound}"
         field = _field_info_at(root, loc)
         if field is not None:
-            rng = _range_text(field)
+            rng = range_text(field)
             if rng:
                 hint = f"must be {rng}"
     elif kind == "missing":
@@ -363,13 +363,13 @@ def _error_from_pydantic(err: dict, *, file, root: type[BaseModel], doc: _YamlDo
         message, hint = f"{value} is not {wanted}{source}", f"expected {wanted}"
     elif kind in ("bool_parsing", "bool_type"):
         message, hint = f"{value} is not a boolean{source}", "expected true or false"
-    elif kind in ("tuple_type", "too_short", "too_long") and typing.get_origin(_strip_optional(annotation)) is tuple:
-        n = len(typing.get_args(_strip_optional(annotation)))
+    elif kind in ("tuple_type", "too_short", "too_long") and typing.get_origin(strip_optional(annotation)) is tuple:
+        n = len(typing.get_args(strip_optional(annotation)))
         message, hint = f"{value} is not a pair of numbers{source}", f"expected a list of {n} numbers, e.g. [1.0, 2.0]"
     elif kind in ("model_type", "model_attributes_type", "dict_type"):
         message = f"{value} is not a section{source}"
-        sub = _strip_optional(annotation)
-        hint = f"expected a mapping with keys: {', '.join(_field_keys(sub))}" if _is_model(sub) else "expected a mapping"
+        sub = strip_optional(annotation)
+        hint = f"expected a mapping with keys: {', '.join(_field_keys(sub))}" if is_model(sub) else "expected a mapping"
     elif kind == "value_error":
         message = str(ctx.get("error", err["msg"])).removeprefix("Value error, ")
         if not loc:
@@ -388,8 +388,8 @@ def _error_from_pydantic(err: dict, *, file, root: type[BaseModel], doc: _YamlDo
 def _field_info_at(root: type[BaseModel], loc: tuple):
     if not loc:
         return None
-    owner = _strip_optional(_annotation_at(root, loc[:-1]))
-    if _is_model(owner):
+    owner = strip_optional(_annotation_at(root, loc[:-1]))
+    if is_model(owner):
         return owner.model_fields.get(str(loc[-1]))
     return None
 
@@ -405,10 +405,10 @@ def bounds_of(field) -> dict[str, float]:
     return out
 
 
-def _range_text(field) -> str:
+def range_text(field, joiner: str = " and ") -> str:
+    """The field's bounds as text: '≥ 0.8 and ≤ 2'; empty when it has none."""
     b = bounds_of(field)
-    parts = [f"{_BOUND_WORDS[name]} {b[name]:g}" for name in ("gt", "ge", "lt", "le") if name in b]
-    return " and ".join(parts)
+    return joiner.join(f"{_BOUND_WORDS[name]} {b[name]:g}" for name in ("gt", "ge", "lt", "le") if name in b)
 
 
 def _validate(model: type[BaseModel], data: dict, *, file, doc, overridden=frozenset(), source=""):
@@ -424,7 +424,7 @@ def _fill_empty_sections(data: dict, model: type[BaseModel]) -> dict:
     """A section left empty in YAML (``numerics:`` with every line commented out) means its defaults."""
     out = dict(data)
     for name, field in model.model_fields.items():
-        if name in out and out[name] is None and _is_model(_strip_optional(field.annotation)):
+        if name in out and out[name] is None and is_model(strip_optional(field.annotation)):
             out[name] = {}
     return out
 

@@ -14,15 +14,12 @@ from typing import Literal
 from pydantic import BaseModel
 from pydantic_core import PydanticUndefined
 
-from .loading import _is_model, _strip_optional, bounds_of, describe_allowed
+from .loading import describe_allowed, is_model, range_text, strip_optional
 from .models import CaseConfig, StudyConfig
 
-_BOUND_TEXT = {"gt": ">", "ge": "≥", "lt": "<", "le": "≤"}
-
-
 def _type_text(annotation) -> str:
-    optional = annotation is not _strip_optional(annotation)
-    annotation = _strip_optional(annotation)
+    optional = annotation is not strip_optional(annotation)
+    annotation = strip_optional(annotation)
     origin = typing.get_origin(annotation)
     if isinstance(annotation, type) and issubclass(annotation, Enum) or origin is Literal:
         text = "one of: " + ", ".join(f"`{v.strip()}`" for v in describe_allowed(annotation).split(","))
@@ -40,7 +37,7 @@ def _type_text(annotation) -> str:
         text = f"list of {_type_text(typing.get_args(annotation)[0])}" if typing.get_args(annotation) else "list"
     elif origin is dict:
         text = "mapping of dotted keys to " + _type_text(typing.get_args(annotation)[1]).replace("object", "values")
-    elif _is_model(annotation):
+    elif is_model(annotation):
         text = "mapping"
     elif annotation is object:
         text = "object"
@@ -74,11 +71,6 @@ def _default_text(field) -> str:
     return _value_text(field.default)
 
 
-def _range_text(field) -> str:
-    b = bounds_of(field)
-    return ", ".join(f"{_BOUND_TEXT[k]} {b[k]:g}" for k in ("gt", "ge", "lt", "le") if k in b)
-
-
 def _cell(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
@@ -86,14 +78,14 @@ def _cell(text: str) -> str:
 def _table(model: type[BaseModel], prefix: str) -> list[str]:
     rows = ["| key | type | default | unit | range | description |", "|---|---|---|---|---|---|"]
     for name, field in model.model_fields.items():
-        annotation = _strip_optional(field.annotation)
-        if _is_model(annotation):
+        annotation = strip_optional(field.annotation)
+        if is_model(annotation):
             continue  # a section of its own
-        if typing.get_origin(annotation) is list and _is_model(typing.get_args(annotation)[0]):
+        if typing.get_origin(annotation) is list and is_model(typing.get_args(annotation)[0]):
             continue
         unit = (field.json_schema_extra or {}).get("unit", "") if isinstance(field.json_schema_extra, dict) else ""
         rows.append("| " + " | ".join(_cell(c) for c in (
-            f"`{prefix}{name}`", _type_text(field.annotation), _default_text(field), unit, _range_text(field),
+            f"`{prefix}{name}`", _type_text(field.annotation), _default_text(field), unit, range_text(field, ", "),
             field.description or "")) + " |")
     return rows
 
@@ -102,10 +94,10 @@ def _sections(model: type[BaseModel], prefix: str = ""):
     """(heading key, model, key prefix) for the model and each of its nested sections, depth first."""
     yield prefix.rstrip(".") or None, model, prefix
     for name, field in model.model_fields.items():
-        annotation = _strip_optional(field.annotation)
-        if _is_model(annotation):
+        annotation = strip_optional(field.annotation)
+        if is_model(annotation):
             yield from _sections(annotation, f"{prefix}{name}.")
-        elif typing.get_origin(annotation) is list and _is_model(typing.get_args(annotation)[0]):
+        elif typing.get_origin(annotation) is list and is_model(typing.get_args(annotation)[0]):
             yield from _sections(typing.get_args(annotation)[0], f"{prefix}{name}.N.")
 
 
