@@ -103,8 +103,6 @@ class RunReporter:
         table.add_column()
         for key, value in _flat_items(setup):
             table.add_row(key, _show(value))
-        for key, value in config.dimensionless_groups().items():
-            table.add_row(key, _show(value))
         self.console.print(table)
 
     # -- progress
