@@ -253,7 +253,7 @@ def apply_overrides(data: dict, overrides: dict[str, Any], *, file=None, root: t
     """
     data = _deep_copy(data)
     for key, value in overrides.items():
-        parts = [p for p in str(key).split(".")]
+        parts = str(key).split(".")
         if any(not p for p in parts):
             raise ConfigError(file, key, f"malformed key{source}", hint="keys are dotted paths like numerics.scheme")
         node: Any = data
