@@ -209,7 +209,9 @@ def validate(
     else:
         sys.stdout.write(resolved_yaml(loaded))
         groups = ", ".join(f"{k} = {v:.6g}" for k, v in loaded.dimensionless_groups().items())
-        print(f"ok: {path}: case {loaded.case.value}, {len(loaded.bodies)} body(ies), {groups}; "
+        n = len(loaded.bodies)
+        bodies = "no bodies" if n == 0 else "1 body" if n == 1 else f"{n} bodies"
+        print(f"ok: {path}: case {loaded.case.value}, {bodies}, {groups}; "
               f"config_hash {config_hash(loaded)}", file=sys.stderr)
 
 
