@@ -441,7 +441,7 @@ def load_case(path: str | Path, overrides: dict[str, Any] | None = None) -> Case
     doc = _read_yaml(path)
     if is_study_file(doc.data):
         raise ConfigError(path, "base", "this is a study file, not a case config",
-                          hint="a case config starts with `case:`; a study file is expanded with `isph validate`")
+                          hint="isph run takes a case config (it starts with `case:`); `isph validate` checks and expands a study")
     return config_from_mapping(doc.data, overrides or {}, file=path, doc=doc)
 
 
