@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from isph_testing import SMALL_CASE, fake_simulation_module
+from tests.isph_testing import SMALL_CASE, fake_simulation_module
 
 
 @pytest.fixture

@@ -10,7 +10,7 @@ import pytest
 import xarray as xr
 from typer.testing import CliRunner
 
-from isph_testing import REPO, SMALL_CASE, run_isph
+from tests.isph_testing import REPO, SMALL_CASE, run_isph
 from isphcli.cli import app
 from isphcli.config.loading import load_case, resolved_yaml
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 import yaml
 
-from isph_testing import run_isph
+from tests.isph_testing import run_isph
 from isphcli.output.runfile import read_run_file
 
 pytest.importorskip("isphcli.simulation", reason="the solver is not in this tree")

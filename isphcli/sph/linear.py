@@ -147,7 +147,14 @@ class SymmetricSolver:
                       postsmoother=("gauss_seidel", {"sweep": "backward"}))
             if self.singular:
                 kw["B"] = np.ones((A.shape[0], 1))
-            self._hierarchy = pyamg.smoothed_aggregation_solver(F, **kw)
+            # pyamg estimates spectral radii from a random start vector drawn from numpy's global
+            # generator; a fixed seed makes the hierarchy, and so the run, reproducible
+            state = np.random.get_state()
+            np.random.seed(20150515)
+            try:
+                self._hierarchy = pyamg.smoothed_aggregation_solver(F, **kw)
+            finally:
+                np.random.set_state(state)
             self._iterations_after_setup = None
             self.setups += 1
         return self._hierarchy.aspreconditioner(cycle="V")

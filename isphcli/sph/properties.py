@@ -9,6 +9,8 @@ WAM = 1
 @njit(cache=True, inline="always")
 def blend(colour, solid_value, fluid_value, scheme):
     """WAM: φ = ĉ φ_s + (1 − ĉ) φ_f (Eq. 7); WHM: 1/φ = ĉ/φ_s + (1 − ĉ)/φ_f (Eq. 8)."""
+    if solid_value == fluid_value:
+        return fluid_value  # both means are exactly this; the formulas would differ in the last bit
     if scheme == WAM:
         return colour * solid_value + (1.0 - colour) * fluid_value
     return 1.0 / (colour / solid_value + (1.0 - colour) / fluid_value)

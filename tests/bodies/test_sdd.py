@@ -54,5 +54,5 @@ def test_whm_and_wam_agree_without_contrast():
                 bodies__0__velocity=[0.0, -0.3], **QUICK)
     a = run_simulation(load("sdd", numerics__scheme="WHM", **base))
     b = run_simulation(load("sdd", numerics__scheme="WAM", **base))
-    assert np.allclose(np.asarray(a.body_y), np.asarray(b.body_y), rtol=0, atol=1e-12)
-    assert np.allclose(np.asarray(a.body_v), np.asarray(b.body_v), rtol=0, atol=1e-12)
+    assert np.array_equal(np.asarray(a.body_y), np.asarray(b.body_y))
+    assert np.array_equal(np.asarray(a.body_v), np.asarray(b.body_v))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 import yaml
 
-from isph_testing import SMALL_CASE
+from tests.isph_testing import SMALL_CASE
 from isphcli.config.loading import (ConfigError, apply_overrides, config_hash, load_case, parse_set_options,
                                     resolved_yaml)
 from isphcli.config.models import CaseConfig

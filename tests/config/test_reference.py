@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from isph_testing import REPO
+from tests.isph_testing import REPO
 from isphcli.config.loading import all_keys
 from isphcli.config.models import CaseConfig
 from isphcli.config.reference import generate

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from isph_testing import SMALL_CASE
+from tests.isph_testing import SMALL_CASE
 from isphcli.config.loading import ConfigError, load_any, load_study
 
 

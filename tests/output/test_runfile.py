@@ -7,7 +7,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from isph_testing import synthetic_record
+from tests.isph_testing import synthetic_record
 from isphcli import __version__
 from isphcli.config.loading import config_hash, load_case, resolved_yaml
 from isphcli.config.models import CaseConfig
