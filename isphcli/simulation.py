@@ -76,31 +76,67 @@ def run_simulation(
     progress: Callable[[ProgressInfo], None] | None = None,
     progress_interval_s: float = 0.5,
     should_stop: Callable[[], bool] | None = None,
+    checkpoint_path=None,
+    checkpoint_every_s: float | None = None,
+    resume_from=None,
 ) -> RunRecord:
+    """Run ``config`` to its end time (or ``time.max_steps``, or until ``should_stop()`` says so).
+
+    With ``checkpoint_path``, the complete state is written there every ``checkpoint_every_s`` seconds of
+    wall time (if given) and when the run is asked to stop; ``resume_from`` continues from such a
+    checkpoint (of the same config) instead of starting at t = 0 (``isphcli.output.checkpoint``).
+    """
+    from .output import checkpoint as ckpt
+
     setup = build(config)
     solver = StepSolver(config, setup)
     P = solver.p
-    record = RunRecord(body_names=list(setup.bodies.names), particle_phase=P.phase.copy(),
-                       particle_body=P.body.copy())
-    record.attrs.update(config.dimensionless_groups())
     tcfg = config.time
     end = tcfg.end
     frames = config.output.particle_frames
-    t = 0.0
-    step = 0
-    _sample(record, solver, t, solver.time_step())
-    if frames:
-        _frame(record, solver, t)
-    next_sample = tcfg.interval
-    next_frame = tcfg.frame_interval if tcfg.frame_interval else math.inf
+    if resume_from is not None:
+        state = ckpt.load_checkpoint(resume_from)
+        ckpt.check_matches(state, config, resume_from)
+        ckpt.restore_solver(solver, state)
+        record = state.record
+        record.status = "running"
+        record.attrs["restarts"] = int(record.attrs.get("restarts", 0)) + 1
+        loop = state.loop
+        t, step, next_sample, next_frame, dt = loop.t, loop.step, loop.next_sample, loop.next_frame, loop.dt
+        first_step_s, second_step_s, wall_before = loop.first_step_s, loop.second_step_s, loop.wall_time_s
+    else:
+        record = RunRecord(body_names=list(setup.bodies.names), particle_phase=P.phase.copy(),
+                           particle_body=P.body.copy())
+        record.attrs.update(config.dimensionless_groups())
+        t = 0.0
+        step = 0
+        _sample(record, solver, t, solver.time_step())
+        if frames:
+            _frame(record, solver, t)
+        next_sample = tcfg.interval
+        next_frame = tcfg.frame_interval if tcfg.frame_interval else math.inf
+        first_step_s = second_step_s = None
+        dt = 0.0
+        wall_before = 0.0
     wall0 = time.perf_counter()
     last_report = wall0
-    first_step_s = second_step_s = None
-    dt = 0.0
+    last_checkpoint = wall0
+
+    def checkpoint_now():
+        if checkpoint_path is None:
+            return
+        loop = ckpt.LoopState(t=t, step=step, next_sample=next_sample, next_frame=next_frame, dt=dt,
+                              wall_time_s=wall_before + time.perf_counter() - wall0, first_step_s=first_step_s,
+                              second_step_s=second_step_s, timer_totals=dict(solver.timer.totals))
+        record.steps = step
+        ckpt.save_checkpoint(solver, t, step, record, checkpoint_path, loop=loop,
+                             config_yaml=ckpt.resolved_text(config), config_hash=ckpt.state_hash(config))
+
     try:
         while t < end - TIME_EPS:
             if should_stop is not None and should_stop():
                 record.status = "interrupted"
+                checkpoint_now()
                 break
             if tcfg.max_steps is not None and step >= tcfg.max_steps:
                 break
@@ -130,9 +166,12 @@ def run_simulation(
             now = time.perf_counter()
             if progress is not None and now - last_report >= progress_interval_s:
                 last_report = now
-                elapsed = now - wall0
+                elapsed = wall_before + now - wall0
                 progress(ProgressInfo(t, end, step, dt, P.count, elapsed, P.count * step / max(elapsed, 1e-12),
                                       int(solver.pressure_iterations)))
+            if checkpoint_every_s is not None and now - last_checkpoint >= checkpoint_every_s:
+                checkpoint_now()
+                last_checkpoint = time.perf_counter()
         if record.status == "running":
             record.status = "completed"
     except SimulationUnstable as exc:
@@ -140,7 +179,7 @@ def run_simulation(
     except KeyboardInterrupt:
         record.status = "interrupted"
     record.steps = step
-    record.wall_time_s = time.perf_counter() - wall0
+    record.wall_time_s = wall_before + time.perf_counter() - wall0
     if first_step_s is not None and second_step_s is not None:
         record.compile_time_s = max(0.0, first_step_s - second_step_s)
     if (not record.time or record.time[-1] < t - TIME_EPS) and not record.status.startswith("failed"):

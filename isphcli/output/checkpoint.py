@@ -1,0 +1,293 @@
+"""Checkpoints: the complete state of a running simulation, to continue it later as if never stopped.
+
+A checkpoint holds every numpy array of the step solver (particles, masses, body state, the pressure of
+the previous step used for the warm start, the work arrays the next time step reads, the neighbour list
+with its reference positions), the state of the two linear solvers (their AMG hierarchies, so that the
+continued run uses the same preconditioner as the uninterrupted one), the loop state (step counter,
+time, next sample and frame times, last Δt) and the record sampled so far. It is one ``.npz`` file,
+written under a temporary name and renamed when complete.
+
+The AMG hierarchies are Python objects (pyamg) stored with cloudpickle: load checkpoints you wrote
+yourself only, as you would any pickle.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import tempfile
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__
+from ..record import RunRecord
+
+FORMAT = 1
+CHECKPOINT_SUFFIX = ".ckpt.npz"
+
+# RunRecord fields that are lists of per-sample values (scalars or arrays)
+_RECORD_SERIES = [f.name for f in dataclasses.fields(RunRecord)
+                  if f.name not in ("body_names", "particle_phase", "particle_body", "attrs", "status", "steps",
+                                    "wall_time_s", "compile_time_s", "phase_times_s")]
+# Solver attributes that are objects holding arrays, saved array by array
+_OWNERS = ("p", "bodies", "nl")
+
+
+class CheckpointError(Exception):
+    """A checkpoint that is missing, unreadable, of another format or for another config; names the file."""
+
+
+def checkpoint_path_for(run_path: str | os.PathLike) -> Path:
+    """``out/run.nc`` -> ``out/run.ckpt.npz``: the checkpoint beside its run file."""
+    run_path = Path(run_path)
+    name = run_path.name[:-3] if run_path.name.endswith(".nc") else run_path.name
+    return run_path.with_name(name + CHECKPOINT_SUFFIX)
+
+
+def run_path_for(checkpoint: str | os.PathLike) -> Path:
+    """Inverse of ``checkpoint_path_for``."""
+    checkpoint = Path(checkpoint)
+    name = checkpoint.name
+    name = name[: -len(CHECKPOINT_SUFFIX)] if name.endswith(CHECKPOINT_SUFFIX) else checkpoint.stem
+    return checkpoint.with_name(name + ".nc")
+
+
+@dataclass
+class LoopState:
+    """What the run loop of ``run_simulation`` needs besides the solver to take the next step."""
+
+    t: float
+    step: int
+    next_sample: float
+    next_frame: float
+    dt: float
+    wall_time_s: float  # wall time spent so far, over all earlier segments
+    first_step_s: float | None = None
+    second_step_s: float | None = None
+    timer_totals: dict = field(default_factory=dict)
+
+
+@dataclass
+class Checkpoint:
+    config_yaml: str
+    config_hash: str
+    loop: LoopState
+    record: RunRecord
+    arrays: dict  # "solver.x0", "p.x", "bodies.ref_x", "nl.index", ...
+    solver_state: dict  # "pressure" / "viscous" -> dict of the linear solver's kept state
+    scalars: dict  # solver and neighbour-list scalars (iteration counts, builds)
+
+
+def _state_config(config):
+    """The config with what does not change the computed state cleared: the run file's path."""
+    return config.model_copy(update={"output": config.output.model_copy(update={"path": None})})
+
+
+def resolved_text(config) -> str:
+    from ..config.loading import resolved_yaml
+
+    return resolved_yaml(_state_config(config))
+
+
+def state_hash(config) -> str:
+    """Hash of the resolved config without ``output.path``: two configs with the same hash compute the same run."""
+    from ..config.loading import config_hash
+
+    return config_hash(_state_config(config))
+
+
+def check_matches(checkpoint: "Checkpoint", config, path) -> None:
+    """``CheckpointError`` unless ``checkpoint`` was written by a run of ``config`` (up to ``output.path``)."""
+    if checkpoint.config_hash != state_hash(config):
+        raise CheckpointError(f"{path}: the checkpoint is of another config (config_hash "
+                              f"{checkpoint.config_hash[:12]}…, this config {state_hash(config)[:12]}…); "
+                              f"resume it with the config stored in it, or start afresh")
+
+
+def config_of(checkpoint: "Checkpoint"):
+    """The resolved config stored in ``checkpoint``."""
+    import yaml
+
+    from ..config.models import CaseConfig
+
+    return CaseConfig.model_validate(yaml.safe_load(checkpoint.config_yaml))
+
+
+def _arrays_of(obj, prefix: str) -> dict[str, np.ndarray]:
+    items = vars(obj).items() if not dataclasses.is_dataclass(obj) else \
+        ((f.name, getattr(obj, f.name)) for f in dataclasses.fields(obj))
+    return {f"{prefix}.{k}": v for k, v in items if isinstance(v, np.ndarray)}
+
+
+def _linear_solver_state(solver) -> dict:
+    return {"hierarchy": solver._hierarchy, "iterations_after_setup": solver._iterations_after_setup,
+            "setups": solver.setups, "last_iterations": solver.last_iterations,
+            "last_residual": solver.last_residual}
+
+
+def _record_arrays(record: RunRecord) -> dict[str, np.ndarray]:
+    out = {"record.particle_phase": np.asarray(record.particle_phase),
+           "record.particle_body": np.asarray(record.particle_body)}
+    for name in _RECORD_SERIES:
+        values = getattr(record, name)
+        out[f"record.{name}"] = np.asarray(values) if len(values) else np.zeros(0)
+        out[f"record.{name}.__len__"] = np.asarray(len(values))
+    return out
+
+
+def _record_from(arrays: dict, meta: dict) -> RunRecord:
+    record = RunRecord(body_names=list(meta["body_names"]), particle_phase=arrays["record.particle_phase"],
+                       particle_body=arrays["record.particle_body"], attrs=dict(meta["attrs"]))
+    for name in _RECORD_SERIES:
+        n = int(arrays[f"record.{name}.__len__"])
+        a = arrays[f"record.{name}"]
+        if n == 0:
+            values = []
+        elif a.ndim == 1:
+            values = [v.item() for v in a]  # python scalars, as the loop appends them
+        else:
+            values = [row.copy() for row in a]
+        setattr(record, name, values)
+    record.status = meta["status"]
+    record.steps = int(meta["steps"])
+    record.compile_time_s = float(meta["compile_time_s"])
+    record.phase_times_s = dict(meta["phase_times_s"])
+    return record
+
+
+def _json_default(value):
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(type(value).__name__)
+
+
+def save_checkpoint(solver, t: float, step: int, record: RunRecord, path: str | os.PathLike, *,
+                    loop: LoopState | None = None, config_yaml: str = "", config_hash: str = "") -> Path:
+    """Write the complete state of ``solver`` at time ``t`` after ``step`` steps, with the record so far.
+
+    ``loop`` carries the run loop's own state (next sample and frame times, ...); without it the next
+    sample and frame are taken from the config's intervals after ``t``. Atomic: a temporary file in the
+    target directory, renamed when complete.
+    """
+    import cloudpickle
+
+    path = Path(path)
+    if loop is None:
+        tc = solver.config.time
+        nxt = (np.floor(t / tc.interval + 1e-9) + 1) * tc.interval
+        nfr = (np.floor(t / tc.frame_interval + 1e-9) + 1) * tc.frame_interval if tc.frame_interval else np.inf
+        loop = LoopState(t=t, step=step, next_sample=float(nxt), next_frame=float(nfr), dt=0.0,
+                         wall_time_s=record.wall_time_s)
+    arrays = {}
+    arrays.update(_arrays_of(solver, "solver"))
+    for owner in _OWNERS:
+        arrays.update(_arrays_of(getattr(solver, owner), owner))
+    arrays.update(_record_arrays(record))
+    loop_meta = dataclasses.asdict(loop)
+    meta = {
+        "format": FORMAT,
+        "isph_version": __version__,
+        "config_yaml": config_yaml,
+        "config_hash": config_hash,
+        "loop": loop_meta,
+        "scalars": {
+            "solver": {k: v for k, v in vars(solver).items()
+                       if k in ("pressure_iterations", "pressure_residual", "viscous_iterations", "singular_count",
+                                "_matrix_capacity")},
+            "nl": {"builds": solver.nl.builds},
+        },
+        "record": {"body_names": list(record.body_names), "attrs": record.attrs, "status": record.status,
+                   "steps": record.steps, "compile_time_s": record.compile_time_s,
+                   "phase_times_s": record.phase_times_s},
+    }
+    blob = cloudpickle.dumps({"pressure": _linear_solver_state(solver.pressure_solver),
+                              "viscous": _linear_solver_state(solver.viscous_solver)})
+    arrays["__meta__"] = np.frombuffer(json.dumps(meta, default=_json_default).encode("utf-8"), dtype=np.uint8)
+    arrays["__solvers__"] = np.frombuffer(blob, dtype=np.uint8)
+
+    fd, tmp_name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    tmp = Path(tmp_name)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            np.savez(f, **arrays)
+            f.flush()
+            os.fsync(f.fileno())
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
+
+
+def load_checkpoint(path: str | os.PathLike) -> Checkpoint:
+    """Read a checkpoint written by ``save_checkpoint``; ``CheckpointError`` naming the file otherwise."""
+    import pickle
+
+    path = Path(path)
+    if not path.exists():
+        raise CheckpointError(f"{path}: no such checkpoint")
+    try:
+        with np.load(path, allow_pickle=False) as npz:
+            arrays = {k: npz[k] for k in npz.files}
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
+        raise CheckpointError(f"{path}: not a readable checkpoint (corrupt or truncated?): {exc}") from None
+    if "__meta__" not in arrays or "__solvers__" not in arrays:
+        raise CheckpointError(f"{path}: not an isph checkpoint (no metadata)")
+    try:
+        meta = json.loads(arrays.pop("__meta__").tobytes().decode("utf-8"))
+        solvers = pickle.loads(arrays.pop("__solvers__").tobytes())
+    except Exception as exc:  # a damaged blob
+        raise CheckpointError(f"{path}: damaged checkpoint metadata: {exc}") from None
+    if meta.get("format") != FORMAT:
+        raise CheckpointError(f"{path}: checkpoint format {meta.get('format')!r}, this version reads {FORMAT}")
+    loop = LoopState(**meta["loop"])
+    record = _record_from(arrays, meta["record"])
+    return Checkpoint(config_yaml=meta["config_yaml"], config_hash=meta["config_hash"], loop=loop, record=record,
+                      arrays={k: v for k, v in arrays.items() if not k.startswith("record.")},
+                      solver_state=solvers, scalars=meta["scalars"])
+
+
+def restore_solver(solver, checkpoint: Checkpoint) -> None:
+    """Put the state of ``checkpoint`` into a freshly built ``StepSolver`` of the same config.
+
+    Arrays are copied in place where shape and type agree (so that arrays shared between objects stay
+    shared) and replaced otherwise (capacities that grew during the run).
+    """
+    owners = {"solver": solver, **{name: getattr(solver, name) for name in _OWNERS}}
+    for key, value in checkpoint.arrays.items():
+        owner_name, _, attr = key.partition(".")
+        owner = owners.get(owner_name)
+        if owner is None:
+            continue
+        current = getattr(owner, attr, None)
+        if isinstance(current, np.ndarray) and current.shape == value.shape and current.dtype == value.dtype:
+            current[...] = value
+        else:
+            setattr(owner, attr, np.array(value))
+    for key, value in checkpoint.scalars.get("solver", {}).items():
+        setattr(solver, key, value)
+    solver.nl.builds = int(checkpoint.scalars.get("nl", {}).get("builds", solver.nl.builds))
+    for name, linear in (("pressure", solver.pressure_solver), ("viscous", solver.viscous_solver)):
+        state = checkpoint.solver_state.get(name)
+        if state is None:
+            continue
+        linear._hierarchy = state["hierarchy"]
+        linear._iterations_after_setup = state["iterations_after_setup"]
+        linear.setups = state["setups"]
+        linear.last_iterations = state["last_iterations"]
+        linear.last_residual = state["last_residual"]
+    for phase, seconds in checkpoint.loop.timer_totals.items():
+        solver.timer.totals[phase] = seconds
+
+
+__all__ = ["save_checkpoint", "load_checkpoint", "restore_solver", "checkpoint_path_for", "run_path_for",
+           "Checkpoint", "CheckpointError", "LoopState"]
