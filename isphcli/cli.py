@@ -22,8 +22,8 @@ from typing import List, Optional
 
 import typer
 
-from .config.loading import (ConfigError, Study, load_any, load_case, parse_set_options, resolved_yaml,
-                             config_hash)
+from .config.loading import (ConfigError, Study, load_any, load_case, load_study, parse_set_options,
+                             resolved_yaml, config_hash)
 
 EXIT_DONE, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -213,6 +213,55 @@ def validate(
         bodies = "no bodies" if n == 0 else "1 body" if n == 1 else f"{n} bodies"
         print(f"ok: {path}: case {loaded.case.value}, {bodies}, {groups}; "
               f"config_hash {config_hash(loaded)}", file=sys.stderr)
+
+
+@app.command()
+def sweep(
+    study: str = typer.Argument(..., metavar="STUDY", help="study file (YAML)"),
+    output: Optional[str] = typer.Option(None, "-o", "--output", metavar="DIR",
+                                         help="output directory (default: out/<study name> beside the study file)"),
+    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1,
+                                       help="local worker processes (default: number of cores)"),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS",
+                                            help="Dask distributed scheduler, e.g. tcp://host:8786 (default: local processes)"),
+    set_: Optional[List[str]] = typer.Option(None, "--set", metavar="KEY=VALUE",
+                                             help="override a config key in every case"),
+    checkpoint_every: float = typer.Option(10.0, "--checkpoint-every", metavar="MINUTES", min=0.0,
+                                           help="checkpoint each running case this often (wall time); 0: only when stopped"),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="only start, per-case and end lines"),
+) -> None:
+    """Run every case of a study (skipping complete, unchanged ones); write DIR/runs/, DIR/sweep.json, DIR/study.nc."""
+    from .studies import sweep as sweep_module
+
+    try:
+        loaded = load_study(study, parse_set_options(set_))
+        out_dir = Path(output) if output else sweep_module.default_output_dir(loaded)
+        if out_dir.exists() and not out_dir.is_dir():
+            raise ConfigError(f"-o {out_dir}", "", "is a file; give a directory")
+        try:
+            out_dir.mkdir(parents=True, exist_ok=True)
+            check_output_path(out_dir / "probe.nc", origin="-o")
+        except OSError as exc:
+            raise ConfigError(f"-o {out_dir}", "", f"cannot create the directory: {exc.strerror or exc}") from None
+        if scheduler is not None and "://" not in scheduler:
+            raise ConfigError("--scheduler", "", f"{scheduler!r} is not a scheduler address",
+                              hint="expected tcp://HOST:PORT (what `dask scheduler` prints)")
+        result = sweep_module.sweep(loaded, out_dir, jobs=jobs, scheduler=scheduler,
+                                    checkpoint_every_s=checkpoint_every * 60.0 if checkpoint_every > 0 else None,
+                                    quiet=quiet)
+    except ConfigError as exc:
+        raise _fail(exc) from None
+    except sweep_module.SweepLocked as exc:
+        raise _fail(exc) from None
+    counts: dict[str, int] = {}
+    for entry in result.summaries.values():
+        status = str(entry.get("status", "?")).split(":")[0]
+        counts[status] = counts.get(status, 0) + 1
+    tally = ", ".join(f"{n} {status}" for status, n in sorted(counts.items()))
+    where = result.study_file or (result.out_dir / "sweep.json")
+    print(f"isph sweep: {tally}" + (f"; failed or unfinished: {', '.join(result.failed)}" if result.failed else "")
+          + f" -> {where}", file=sys.stderr)
+    raise typer.Exit(EXIT_FAILED if result.failed else EXIT_DONE)
 
 
 def main() -> None:
