@@ -145,23 +145,57 @@ def _set_threads(threads: int | None) -> None:
 
 @app.command()
 def run(
-    config: str = typer.Argument(..., metavar="CONFIG", help="case config file (YAML)"),
+    config: Optional[str] = typer.Argument(None, metavar="CONFIG",
+                                           help="case config file (YAML); optional with --resume"),
     output: Optional[str] = typer.Option(None, "-o", "--output", metavar="OUT.nc",
                                          help="run file to write (default: output.path of the config, else <config stem>.nc here)"),
     set_: Optional[List[str]] = typer.Option(None, "--set", metavar="KEY=VALUE",
                                              help="override a config key, e.g. --set numerics.viscosity_ratio=100"),
     threads: Optional[int] = typer.Option(None, "--threads", min=1, help="numba threads (default: NUMBA_NUM_THREADS)"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="only a start and an end line, no live progress"),
+    checkpoint_every: Optional[float] = typer.Option(
+        None, "--checkpoint-every", metavar="MINUTES", min=0.0,
+        help="write a checkpoint <run>.ckpt.npz beside the run file this often (wall time); one is always "
+             "written when the run is stopped"),
+    resume: Optional[str] = typer.Option(None, "--resume", metavar="CHECKPOINT",
+                                         help="continue the run saved in CHECKPOINT (its config, unless CONFIG is given)"),
 ) -> None:
     """Run one simulation and write its run file (NetCDF-4)."""
-    config_path = Path(config)
+    from .output import checkpoint as ckpt
+
     try:
-        case = load_case(config_path, parse_set_options(set_))
+        if config is None and resume is None:
+            raise ConfigError("isph run", "CONFIG", "missing argument", hint="give a case config, or --resume CHECKPOINT")
+        if resume is not None:
+            try:
+                saved = ckpt.load_checkpoint(resume)
+            except ckpt.CheckpointError as exc:
+                raise ConfigError("--resume", "", str(exc)) from None
+            if config is None:
+                if set_:
+                    raise ConfigError("--set", "", "cannot change the config of a resumed run",
+                                      hint="a run continues with the config it started with")
+                case = ckpt.config_of(saved)
+                config_path = Path(resume)
+            else:
+                config_path = Path(config)
+                case = load_case(config_path, parse_set_options(set_))
+            try:
+                ckpt.check_matches(saved, case, resume)
+            except ckpt.CheckpointError as exc:
+                raise ConfigError("--resume", "", str(exc)) from None
+            del saved
+        else:
+            config_path = Path(config)
+            case = load_case(config_path, parse_set_options(set_))
         if output is not None:
             out_path, origin = Path(output), "-o"
+        elif resume is not None and config is None:
+            out_path, origin = (Path(case.output.path) if case.output.path else ckpt.run_path_for(resume)), "output path"
         else:
             out_path, origin = default_output_path(config_path, case.output.path), "output path"
         check_output_path(out_path, origin=origin)
+        checkpoint_path = ckpt.checkpoint_path_for(out_path)
         _set_threads(threads)
         simulation = importlib.import_module("isphcli.simulation")
         try:
@@ -178,13 +212,21 @@ def run(
     try:
         with StopRequest(reporter) as stop:
             with reporter:
-                record = simulation.run_simulation(case, progress=reporter.update, should_stop=stop)
+                record = simulation.run_simulation(
+                    case, progress=reporter.update, should_stop=stop, checkpoint_path=checkpoint_path,
+                    checkpoint_every_s=checkpoint_every * 60.0 if checkpoint_every else None, resume_from=resume)
             # Still inside StopRequest: a Ctrl-C now does not cut the write short (a second one would).
             written = _write_or_rescue(record, case, out_path, reporter)
     except KeyboardInterrupt:
         print("isph run: abandoned by a second Ctrl-C; no run file written", file=sys.stderr)
         raise typer.Exit(130) from None
     reporter.finish(record, written)
+    if written is not None and record.status == "completed":
+        checkpoint_path.unlink(missing_ok=True)  # the run file is complete; the checkpoint is spent
+        if resume is not None and Path(resume).resolve() != checkpoint_path.resolve():
+            pass  # a checkpoint given by the user elsewhere is left where it is
+    elif checkpoint_path.exists():
+        reporter.note(f"isph run: checkpoint {checkpoint_path}; continue with: isph run --resume {checkpoint_path}")
     if written is None:
         raise typer.Exit(EXIT_FAILED)
     raise typer.Exit(EXIT_DONE if record.status == "completed" else EXIT_FAILED)
@@ -262,6 +304,81 @@ def sweep(
     print(f"isph sweep: {tally}" + (f"; failed or unfinished: {', '.join(result.failed)}" if result.failed else "")
           + f" -> {where}", file=sys.stderr)
     raise typer.Exit(EXIT_FAILED if result.failed else EXIT_DONE)
+
+
+@app.command()
+def report(
+    paths: List[str] = typer.Argument(..., metavar="PATH...", help="run files, study files or sweep directories"),
+    csv_path: Optional[str] = typer.Option(None, "--csv", metavar="FILE", help="write the table as CSV"),
+    plots: Optional[str] = typer.Option(None, "--plots", metavar="DIR", help="write the figures as PNG into DIR"),
+    sample_time: Optional[float] = typer.Option(None, "--sample-time", metavar="T",
+                                                help="time at which the table is read (default: the study's sample_time)"),
+    reference: Optional[str] = typer.Option(None, "--reference", metavar="NAME",
+                                            help="published values to compare with: table1 (default: the study's)"),
+) -> None:
+    """Tables and figures from run or study files (never runs anything); the table also goes to standard output."""
+    from .studies import report as rep
+    from .studies.reference import REFERENCES
+
+    try:
+        if reference is not None and reference not in REFERENCES:
+            raise ConfigError("--reference", "", f"{reference!r} is not a known reference",
+                              hint=f"allowed values: {', '.join(REFERENCES)}")
+        for option, target in (("--csv", csv_path), ("--plots", plots)):
+            if target is None:
+                continue
+            parent = Path(target).parent if option == "--csv" else Path(target)
+            if option == "--csv" and Path(target).is_dir():
+                raise ConfigError(f"--csv {target}", "", "is a directory; give a file name such as table1.csv")
+            if option == "--csv" and not parent.is_dir():
+                raise ConfigError(f"--csv {target}", "", f"the directory {parent} does not exist")
+            if option == "--plots" and parent.exists() and not parent.is_dir():
+                raise ConfigError(f"--plots {target}", "", "is a file; give a directory")
+        try:
+            data = rep.read_inputs(paths, lambda m: print(f"isph report: skipped {m}", file=sys.stderr),
+                                   sample_time=sample_time, reference=reference)
+        except rep.ReportError as exc:
+            raise _fail(exc) from None
+        if data.sample_time is None:
+            print("isph report: no sample time (give --sample-time); the table's values at it are empty",
+                  file=sys.stderr)
+        columns, rows = rep.build_table(data)
+        print(rep.text_table(columns, rows))
+        try:
+            if csv_path:
+                rep.write_csv(Path(csv_path), columns, rows)
+                print(f"isph report: {len(rows)} row(s) -> {csv_path}", file=sys.stderr)
+            if plots:
+                figures = rep.write_figures(data, Path(plots))
+                print(f"isph report: {len(figures)} figure(s) -> {plots}: "
+                      + ", ".join(f.name for f in figures), file=sys.stderr)
+        except OSError as exc:
+            raise ConfigError(exc.filename or csv_path or plots, "", f"cannot be written: {exc.strerror or exc}") from None
+    except ConfigError as exc:
+        raise _fail(exc) from None
+
+
+@app.command()
+def export(
+    run_file: str = typer.Argument(..., metavar="RUN.nc", help="run file with particle frames"),
+    vtk: str = typer.Option(..., "--vtk", metavar="DIR", help="directory for the .vtu files and the .pvd index"),
+) -> None:
+    """Particle snapshots of a run file as VTK (.vtu per frame, .pvd collection for ParaView)."""
+    from .output.runfile import RunFileError
+    from .output.vtk import ExportError, export_vtk
+
+    try:
+        if Path(vtk).exists() and not Path(vtk).is_dir():
+            raise ConfigError(f"--vtk {vtk}", "", "is a file; give a directory")
+        try:
+            pvd, files = export_vtk(run_file, vtk)
+        except (RunFileError, ExportError) as exc:
+            raise _fail(exc) from None
+        except OSError as exc:
+            raise ConfigError(f"--vtk {vtk}", "", f"cannot be written: {exc.strerror or exc}") from None
+    except ConfigError as exc:
+        raise _fail(exc) from None
+    print(f"isph export: {len(files)} frame(s) -> {pvd}", file=sys.stderr)
 
 
 def main() -> None:

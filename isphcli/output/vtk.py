@@ -1,0 +1,83 @@
+"""Particle snapshots of a run file as VTK: one ``.vtu`` per frame (meshio) and a ``.pvd`` collection.
+
+Points are the particles at z = 0, as vertex cells, with point data ``velocity`` (3 components, w = 0),
+``pressure``, ``phase`` (0 fluid, 1 solid, 2 wall) and ``body`` (index into the run file's bodies, −1 for
+fluid and wall). The ``.pvd`` index (a small XML file; meshio does not write it) lists every frame with
+its time, for ParaView. Every file is written under a temporary name and renamed when complete.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+
+class ExportError(Exception):
+    pass
+
+
+def _replace_into(tmp: Path, path: Path) -> None:
+    os.chmod(tmp, 0o644)
+    os.replace(tmp, path)
+
+
+def export_vtk(run_path: str | os.PathLike, out_dir: str | os.PathLike) -> tuple[Path, list[Path]]:
+    """Write ``out_dir/<stem>_NNNN.vtu`` for every frame and ``out_dir/<stem>.pvd``; returns (pvd, vtus)."""
+    import meshio
+
+    from .runfile import read_run_file
+
+    run_path, out_dir = Path(run_path), Path(out_dir)
+    ds = read_run_file(run_path)
+    try:
+        n_frame = ds.sizes.get("frame", 0)
+        if n_frame == 0:
+            raise ExportError(f"{run_path}: the run file has no particle frames (output.particle_frames was false)")
+        out_dir.mkdir(parents=True, exist_ok=True)
+        stem = run_path.stem if run_path.name != "run.nc" else (run_path.parent.name or "run")
+        stem = "".join(ch if ch.isalnum() or ch in "._=-" else "_" for ch in stem)
+        phase = np.asarray(ds["particle_phase"].values, np.int32)
+        body = np.asarray(ds["particle_body"].values, np.int32)
+        n = phase.shape[0]
+        cells = [("vertex", np.arange(n, dtype=np.int64).reshape(-1, 1))]
+        times = np.asarray(ds["frame_time"].values, float)
+        written = []
+        for k in range(n_frame):
+            x = ds["particle_x"].values[k]
+            y = ds["particle_y"].values[k]
+            points = np.column_stack([x, y, np.zeros(n)])
+            velocity = np.column_stack([ds["particle_u"].values[k], ds["particle_v"].values[k], np.zeros(n)])
+            mesh = meshio.Mesh(points, cells, point_data={
+                "velocity": velocity, "pressure": np.asarray(ds["particle_p"].values[k], float),
+                "phase": phase, "body": body})
+            path = out_dir / f"{stem}_{k:04d}.vtu"
+            fd, tmp = tempfile.mkstemp(dir=out_dir, prefix=f".{path.stem}.", suffix=".vtu")
+            os.close(fd)
+            try:
+                meshio.write(tmp, mesh, file_format="vtu")
+                _replace_into(Path(tmp), path)
+            except BaseException:
+                Path(tmp).unlink(missing_ok=True)
+                raise
+            written.append(path)
+    finally:
+        ds.close()
+    lines = ['<?xml version="1.0"?>',
+             '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">',
+             "  <Collection>"]
+    for t, path in zip(times, written):
+        lines.append(f'    <DataSet timestep="{t:.10g}" group="" part="0" file={quoteattr(path.name)}/>')
+    lines += ["  </Collection>", "</VTKFile>", ""]
+    pvd = out_dir / f"{stem}.pvd"
+    fd, tmp = tempfile.mkstemp(dir=out_dir, prefix=f".{pvd.stem}.", suffix=".pvd")
+    with os.fdopen(fd, "w", encoding="utf-8") as f:
+        f.write("\n".join(lines))
+    _replace_into(Path(tmp), pvd)
+    return pvd, written
+
+
+__all__ = ["export_vtk", "ExportError"]

@@ -1,0 +1,43 @@
+"""Published values the reports compare with.
+
+``TABLE1``: Table 1 of Tofighi et al. (2015), single disc descent (CASES.md §B): the disc centre's height
+y_c/D and vertical velocity v_c/√(gD) at one sample time, for the WHM scheme over seven viscosity ratios
+and WAM at 100. The sample time itself is not known (CASES.md §B; a study's `sample_time`, default 30).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Table1Row:
+    scheme: str
+    viscosity_ratio: float
+    y_c: float
+    v_c: float
+
+
+TABLE1 = (
+    Table1Row("WHM", 1, 6.6035, -0.3703),
+    Table1Row("WHM", 3, 6.8568, -0.3611),
+    Table1Row("WHM", 10, 6.9818, -0.3578),
+    Table1Row("WHM", 30, 7.0091, -0.3567),
+    Table1Row("WHM", 100, 7.0217, -0.3565),
+    Table1Row("WHM", 300, 7.0279, -0.3564),
+    Table1Row("WHM", 1000, 7.0262, -0.3562),
+    Table1Row("WAM", 100, 7.8529, -0.3217),
+)
+
+REFERENCES = {"table1": TABLE1}
+
+
+def table1_row(scheme: str, viscosity_ratio: float) -> Table1Row | None:
+    """The Table-1 row of a scheme and viscosity ratio, or None when the paper has none."""
+    for row in TABLE1:
+        if row.scheme == str(scheme) and abs(row.viscosity_ratio - float(viscosity_ratio)) < 1e-9 * row.viscosity_ratio:
+            return row
+    return None
+
+
+__all__ = ["TABLE1", "Table1Row", "table1_row", "REFERENCES"]

@@ -1,0 +1,399 @@
+"""``isph report``: tables (CSV) and figures (PNG) from run files and study files; never runs anything.
+
+Inputs: run files (``run.nc``), study files (``study.nc``) and sweep directories (their ``study.nc``, or
+their ``runs/*/run.nc`` when it is missing). A file that cannot be read is named on standard error and
+skipped.
+
+The table has one row per case and body, with the varied parameters, the status and x_c, y_c, u_c, v_c,
+ω at the sample time (linear interpolation in time; empty when the case did not reach it). Then:
+
+* Table-1 studies (``reference: table1``): the paper's y_c and v_c for the case's scheme and viscosity
+  ratio, and the relative differences (value − paper)/|paper| — comparison (a); and comparison (b): the
+  time ``t_pass`` at which the disc passes the paper's y_c (first downward crossing, linear
+  interpolation; empty if never), v_c at that moment and its relative difference to the paper's v_c.
+* Resolution and CFL studies (``numerics.resolution`` or ``numerics.cfl`` varied): ``change_y_c`` /
+  ``change_v_c`` (the value minus that of the next finer level) and, on the finest row of each group of
+  otherwise equal cases, the observed order of convergence ``order_y_c`` / ``order_v_c`` from the three
+  finest levels by Richardson's relation (f₁ − f₂)/(f₂ − f₃) = (h₁ᵖ − h₂ᵖ)/(h₂ᵖ − h₃ᵖ), solved for p, with
+  h = 1/resolution or h = cfl (for a constant ratio r = h₁/h₂ = h₂/h₃: p = ln((f₁ − f₂)/(f₂ − f₃))/ln r);
+  empty when the three values do not converge monotonically.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from .assemble import dotted_value, differing_keys, parameter_names
+from .reference import table1_row
+
+CONVERGENCE_KEYS = {"numerics.resolution": "resolution", "numerics.cfl": "cfl"}
+MOTION_THRESHOLD = 1e-6
+
+
+class ReportError(Exception):
+    """Nothing left to report, or an output that cannot be written."""
+
+
+@dataclass
+class CaseData:
+    case_id: str
+    source: str
+    status: str
+    config: dict
+    bodies: list[str]
+    time: np.ndarray
+    series: dict  # body_x, ... -> (time, body)
+    params: dict = field(default_factory=dict)  # dotted key -> value
+
+
+@dataclass
+class ReportInput:
+    cases: list[CaseData]
+    varied_keys: list[str]
+    sample_time: float | None
+    reference: str | None
+
+
+# --------------------------------------------------------------------------------------------- reading
+
+
+def _case_from_run(path: Path, ds, case_id: str) -> CaseData:
+    series = {name: np.asarray(ds[name].values, float) for name in
+              ("body_x", "body_y", "body_u", "body_v", "body_omega", "body_theta") if name in ds}
+    return CaseData(case_id, str(path), str(ds.attrs.get("status", "")), yaml.safe_load(ds.attrs["config"]) or {},
+                    [str(b) for b in ds["body"].values], np.asarray(ds["time"].values, float), series)
+
+
+def _cases_from_study(path: Path, ds) -> list[CaseData]:
+    out = []
+    for c, cid in enumerate(str(v) for v in ds["case"].values):
+        y = np.asarray(ds["body_y"].values[c], float)
+        present = ~np.all(np.isnan(y), axis=1) if y.size else np.zeros(0, bool)
+        series = {name: np.asarray(ds[name].values[c], float)[present] for name in
+                  ("body_x", "body_y", "body_u", "body_v", "body_omega", "body_theta") if name in ds}
+        config = yaml.safe_load(str(ds["config"].values[c])) if "config" in ds else {}
+        out.append(CaseData(cid, f"{path} (case {cid})", str(ds["status"].values[c]) if "status" in ds else "",
+                            config or {}, [str(b) for b in ds["body"].values],
+                            np.asarray(ds["time"].values, float)[present], series))
+    return out
+
+
+def _read_path(path: Path, warn) -> tuple[list[CaseData], dict]:
+    """Cases in one input path, and the study's metadata where the path is a study file."""
+    import xarray as xr
+
+    from ..output.runfile import RunFileError, read_run_file
+
+    if path.is_dir():
+        if (path / "study.nc").exists():
+            return _read_path(path / "study.nc", warn)
+        runs = sorted(path.glob("runs/*/run.nc")) or sorted(path.glob("*/run.nc")) or sorted(path.glob("*.nc"))
+        if not runs:
+            warn(f"{path}: no study.nc and no run files in this directory")
+            return [], {}
+        cases, meta = [], {}
+        for run in runs:
+            c, m = _read_path(run, warn)
+            cases += c
+        return cases, meta
+    if not path.exists():
+        warn(f"{path}: no such file")
+        return [], {}
+    try:
+        probe = xr.open_dataset(path, engine="netcdf4")
+    except Exception as exc:
+        warn(f"{path}: not a readable NetCDF-4 file (corrupt or truncated?): {exc}")
+        return [], {}
+    try:
+        if "case" in probe.dims:
+            needed = [v for v in ("body_y", "body_v", "time", "body") if v not in probe.variables]
+            if needed:
+                warn(f"{path}: not an isph study file (missing {', '.join(needed)})")
+                return [], {}
+            try:
+                probe.load()
+                cases = _cases_from_study(path, probe)
+            except Exception as exc:
+                warn(f"{path}: cannot be read (corrupt or truncated?): {exc}")
+                return [], {}
+            meta = {"sample_time": probe.attrs.get("sample_time"), "reference": probe.attrs.get("reference") or None,
+                    "varied_keys": [k for k in str(probe.attrs.get("varied_keys", "")).split(",") if k]}
+            return cases, meta
+    finally:
+        probe.close()
+    try:
+        ds = read_run_file(path)
+    except RunFileError as exc:
+        warn(str(exc))
+        return [], {}
+    try:
+        ds.load()
+        case_id = path.parent.name if path.name == "run.nc" else path.stem
+        return [_case_from_run(path, ds, case_id)], {}
+    except Exception as exc:
+        warn(f"{path}: cannot be read (corrupt or truncated?): {exc}")
+        return [], {}
+    finally:
+        ds.close()
+
+
+def read_inputs(paths: list[str | os.PathLike], warn, *, sample_time: float | None = None,
+                reference: str | None = None) -> ReportInput:
+    cases: list[CaseData] = []
+    meta: dict = {}
+    for p in paths:
+        c, m = _read_path(Path(p), warn)
+        cases += c
+        for k, v in m.items():
+            meta.setdefault(k, v)
+    if not cases:
+        raise ReportError("nothing to report: no readable run or study file among the inputs")
+    seen: dict[str, int] = {}
+    for c in cases:  # the same case id from two inputs: keep both, told apart
+        n = seen.get(c.case_id, 0)
+        seen[c.case_id] = n + 1
+        if n:
+            c.case_id = f"{c.case_id}#{n + 1}"
+    varied = meta.get("varied_keys") or differing_keys([c.config for c in cases])
+    for c in cases:
+        c.params = {k: dotted_value(c.config, k) for k in varied}
+    st = sample_time if sample_time is not None else meta.get("sample_time")
+    ref = reference if reference is not None else meta.get("reference")
+    return ReportInput(cases, varied, float(st) if st is not None else None, ref)
+
+
+# -------------------------------------------------------------------------------------------- numbers
+
+
+def value_at(t: np.ndarray, f: np.ndarray, when: float) -> float:
+    """f at time ``when`` by linear interpolation; NaN outside the sampled interval."""
+    ok = np.isfinite(f)
+    t, f = t[ok], f[ok]
+    if t.size == 0 or when < t[0] - 1e-12 or when > t[-1] + 1e-12:
+        return math.nan
+    return float(np.interp(when, t, f))
+
+
+def crossing_time(t: np.ndarray, y: np.ndarray, level: float) -> float:
+    """First time y(t) falls to ``level`` (linear interpolation between samples); NaN if it never does."""
+    ok = np.isfinite(y)
+    t, y = t[ok], y[ok]
+    if t.size == 0:
+        return math.nan
+    d = y - level
+    if d[0] <= 0:
+        return float(t[0]) if d[0] == 0 else math.nan
+    below = np.nonzero(d <= 0)[0]
+    if below.size == 0:
+        return math.nan
+    k = int(below[0])
+    return float(t[k - 1] + (t[k] - t[k - 1]) * d[k - 1] / (d[k - 1] - d[k]))
+
+
+def relative_difference(value: float, reference: float) -> float:
+    return (value - reference) / abs(reference) if reference else math.nan
+
+
+def observed_order(h: list[float], f: list[float]) -> float:
+    """Order p from three levels h₁ > h₂ > h₃ (h₃ finest) by Richardson's relation; NaN if not monotone."""
+    from scipy.optimize import brentq
+
+    (h1, h2, h3), (f1, f2, f3) = h, f
+    if not all(map(math.isfinite, (f1, f2, f3))) or f2 == f3:
+        return math.nan
+    ratio = (f1 - f2) / (f2 - f3)
+    if not ratio > 0:
+        return math.nan
+    g = lambda p: (h1 ** p - h2 ** p) / (h2 ** p - h3 ** p) - ratio  # noqa: E731
+    if abs(h1 / h2 - h2 / h3) < 1e-12 * (h1 / h2):
+        return math.log(ratio) / math.log(h1 / h2)
+    try:
+        return float(brentq(g, 1e-3, 20.0))
+    except ValueError:
+        return math.nan
+
+
+# ---------------------------------------------------------------------------------------------- table
+
+
+def build_table(data: ReportInput) -> tuple[list[str], list[dict]]:
+    names = parameter_names(data.varied_keys)
+    t_s = data.sample_time
+    table1 = data.reference == "table1"
+    rows = []
+    for c in data.cases:
+        for b, body in enumerate(c.bodies):
+            row = {"case": c.case_id}
+            for key in data.varied_keys:
+                row[names[key]] = c.params.get(key)
+            row.update(status=c.status, body=body, t_last=float(c.time[-1]) if c.time.size else math.nan,
+                       sample_time=t_s if t_s is not None else math.nan)
+            for col, name in (("x_c", "body_x"), ("y_c", "body_y"), ("u_c", "body_u"), ("v_c", "body_v"),
+                              ("omega", "body_omega")):
+                s = c.series.get(name)
+                row[col] = value_at(c.time, s[:, b], t_s) if (s is not None and t_s is not None) else math.nan
+            if table1:
+                ref = table1_row(dotted_value(c.config, "numerics.scheme"),
+                                 dotted_value(c.config, "numerics.viscosity_ratio") or math.nan)
+                py, pv = (ref.y_c, ref.v_c) if ref else (math.nan, math.nan)
+                row.update(paper_y_c=py, paper_v_c=pv, rel_diff_y_c=relative_difference(row["y_c"], py),
+                           rel_diff_v_c=relative_difference(row["v_c"], pv))
+                tp = crossing_time(c.time, c.series["body_y"][:, b], py) if ref else math.nan
+                vp = value_at(c.time, c.series["body_v"][:, b], tp) if math.isfinite(tp) else math.nan
+                row.update(t_pass=tp, v_c_at_pass=vp, rel_diff_v_c_at_pass=relative_difference(vp, pv))
+            rows.append(row)
+    _convergence_columns(data, rows, names)
+    columns = list(dict.fromkeys(k for r in rows for k in r))
+    return columns, rows
+
+
+def _convergence_columns(data: ReportInput, rows: list[dict], names: dict) -> None:
+    for key, label in CONVERGENCE_KEYS.items():
+        if key not in data.varied_keys:
+            continue
+        col = names[key]
+        others = [names[k] for k in data.varied_keys if k != key]
+        groups: dict[tuple, list[dict]] = {}
+        for r in rows:
+            if r.get(col) is None:
+                continue
+            groups.setdefault(tuple(str(r.get(o)) for o in others) + (r["body"],), []).append(r)
+        for group in groups.values():
+            # coarse to fine: h = 1/resolution or h = cfl, decreasing
+            spacing = (lambda r: 1.0 / float(r[col])) if label == "resolution" else (lambda r: float(r[col]))
+            group.sort(key=spacing, reverse=True)
+            for q in ("y_c", "v_c"):
+                for i, r in enumerate(group):
+                    nxt = group[i + 1][q] if i + 1 < len(group) else math.nan
+                    r[f"change_{q}"] = r[q] - nxt if i + 1 < len(group) else math.nan
+                    r.setdefault(f"order_{q}", math.nan)
+                if len(group) >= 3:
+                    last = group[-3:]
+                    group[-1][f"order_{q}"] = observed_order([spacing(r) for r in last], [r[q] for r in last])
+
+
+def _cell(value) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return "" if not math.isfinite(value) else f"{value:.6g}"
+    return str(value)
+
+
+def table_csv(columns: list[str], rows: list[dict]) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(columns)
+    for r in rows:
+        w.writerow([_cell(r.get(c)) for c in columns])
+    return buf.getvalue()
+
+
+def _atomic_bytes(path: Path, data: bytes) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_csv(path: Path, columns, rows) -> Path:
+    _atomic_bytes(path, table_csv(columns, rows).encode("utf-8"))
+    return path
+
+
+# -------------------------------------------------------------------------------------------- figures
+
+_FIGURES = (("y_c", "body_y", "disc centre height y_c / D"), ("v_c", "body_v", "vertical velocity v_c / √(gD)"),
+            ("x_c", "body_x", "horizontal position x_c / D"), ("omega", "body_omega", "angular velocity ω"))
+
+
+def _moves(data: ReportInput, name: str) -> bool:
+    for c in data.cases:
+        s = c.series.get(name)
+        if s is None or s.size == 0:
+            continue
+        ref = s[0] if name == "body_x" else np.zeros_like(s[0])
+        if np.nanmax(np.abs(s - ref)) > MOTION_THRESHOLD:
+            return True
+    return False
+
+
+def write_figures(data: ReportInput, out_dir: Path) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    table1 = data.reference == "table1"
+    written = []
+    for label, name, ylabel in _FIGURES:
+        if label in ("x_c", "omega") and not _moves(data, name):
+            continue
+        fig, ax = plt.subplots(figsize=(8, 5), dpi=120)
+        cmap = plt.get_cmap("tab10" if len(data.cases) <= 10 else "viridis")
+        marked = False
+        for i, c in enumerate(data.cases):
+            colour = cmap(i % 10) if len(data.cases) <= 10 else cmap(i / max(1, len(data.cases) - 1))
+            s = c.series.get(name)
+            if s is None:
+                continue
+            for b, body in enumerate(c.bodies):
+                tag = c.case_id if len(c.bodies) == 1 else f"{c.case_id} {body}"
+                if c.status and c.status != "completed":
+                    tag += f" ({c.status.split(':')[0]})"
+                ax.plot(c.time, s[:, b], color=colour, lw=1.4, ls=("-", "--", ":", "-.")[b % 4], label=tag)
+            if table1 and label in ("y_c", "v_c") and data.sample_time is not None:
+                ref = table1_row(dotted_value(c.config, "numerics.scheme"),
+                                 dotted_value(c.config, "numerics.viscosity_ratio") or math.nan)
+                if ref is not None:
+                    ax.plot([data.sample_time], [ref.y_c if label == "y_c" else ref.v_c], marker="o", ms=7,
+                            mfc="none", mec=colour, mew=1.8, ls="none",
+                            label="paper, Table 1" if not marked else None)
+                    marked = True
+        ax.set_xlabel("time t / √(D/g)" if table1 else "time (L/U)")
+        ax.set_ylabel(ylabel)
+        if data.sample_time is not None:
+            ax.axvline(data.sample_time, color="0.6", lw=0.8, ls=":")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, ncol=2 if len(data.cases) > 6 else 1, loc="best")
+        ax.set_title(f"{ylabel} of every case" + (" (circles: Table 1 at the sample time)" if marked else ""),
+                     fontsize=10)
+        fig.tight_layout()
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png")
+        plt.close(fig)
+        path = out_dir / f"{label}.png"
+        _atomic_bytes(path, buf.getvalue())
+        written.append(path)
+    return written
+
+
+def text_table(columns: list[str], rows: list[dict], limit: int = 12) -> str:
+    """A readable fixed-width rendering of the main columns for the terminal."""
+    wanted = [c for c in columns if c not in ("sample_time", "t_last", "u_c", "x_c", "omega")][:limit]
+    cells = [[_cell(r.get(c)) for c in wanted] for r in rows]
+    widths = [max(len(c), *(len(row[i]) for row in cells)) if cells else len(c) for i, c in enumerate(wanted)]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(wanted, widths))]
+    lines += ["  ".join(v.ljust(w) for v, w in zip(row, widths)) for row in cells]
+    return "\n".join(lines)
+
+
+__all__ = ["read_inputs", "build_table", "write_csv", "write_figures", "observed_order", "crossing_time",
+           "value_at", "ReportError", "table_csv", "text_table"]
