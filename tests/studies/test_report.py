@@ -1,0 +1,150 @@
+"""isph report and study.nc from synthetic run files (no physics): Table-1 comparisons (a) and (b), the
+convergence order, figures, and unreadable inputs named and skipped."""
+
+from __future__ import annotations
+
+import csv
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from isphcli.config.loading import load_study
+from isphcli.output.runfile import write_run_file
+from isphcli.studies import report as rep
+from isphcli.studies.assemble import assemble_study, union_times
+from isphcli.studies.sweep import case_config
+from tests.isph_testing import REPO, run_isph, synthetic_record
+
+RATES = {"viscosity_ratio=10": 0.30, "viscosity_ratio=100": 0.32, "scheme=WAM,viscosity_ratio=100": 0.28}
+
+
+def _descent(rate: float, dt: float = 0.5, end: float = 40.0, spin: float = 0.0):
+    record = synthetic_record(n_samples=0, n_frames=0)
+    for t in np.arange(0.0, end + 1e-9, dt):
+        record.time.append(float(t))
+        record.body_x.append(np.array([4.0]))
+        record.body_y.append(np.array([16.0 - rate * t]))
+        record.body_u.append(np.array([0.0]))
+        record.body_v.append(np.array([-rate]))
+        record.body_omega.append(np.array([spin * math.sin(t)]))
+        record.body_theta.append(np.array([0.0]))
+        for name in ("body_fx", "body_fy"):
+            getattr(record, name).append(np.array([0.0]))
+        record.dt.append(0.01)
+        record.pressure_iterations.append(5)
+        record.pressure_residual.append(1e-7)
+    record.status = "completed"
+    return record
+
+
+@pytest.fixture
+def table1_study(tmp_path):
+    study_file = tmp_path / "t1.yaml"
+    study_file.write_text(f"""base: {REPO / 'configs' / 'sdd.yaml'}
+vary:
+  numerics.viscosity_ratio: [10, 100]
+cases:
+  - {{numerics.scheme: WAM, numerics.viscosity_ratio: 100}}
+sample_time: 30
+reference: table1
+""")
+    study = load_study(study_file)
+    out = tmp_path / "out"
+    for case in study.cases:
+        d = out / "runs" / case.case_id
+        d.mkdir(parents=True)
+        # the WAM case sampled twice as often: study.nc aligns on the union of times
+        dt = 0.25 if case.case_id.startswith("scheme=WAM") else 0.5
+        write_run_file(_descent(RATES[case.case_id], dt=dt, spin=1e-3 if "WAM" in case.case_id else 0.0),
+                       case_config(case.config), d / "run.nc")
+    assemble_study(out, study=study)
+    return out
+
+
+def test_study_file_stacks_cases_on_the_union_of_times(table1_study):
+    with xr.open_dataset(table1_study / "study.nc") as ds:
+        assert list(ds["case"].values) == list(RATES)
+        assert list(ds["scheme"].values) == ["WHM", "WHM", "WAM"]
+        assert list(ds["viscosity_ratio"].values) == [10.0, 100.0, 100.0]
+        assert ds.sizes["time"] == 161 and ds.attrs["reference"] == "table1" and ds.attrs["sample_time"] == 30
+        y = ds["body_y"].sel(body="disc").values
+        assert np.isnan(y[0, 1]) and not np.isnan(y[2, 1])  # t = 0.25: only the WAM case has it
+        assert list(ds["status"].values) == ["completed"] * 3
+
+
+def test_union_of_times_merges_round_off():
+    assert union_times([np.array([0.0, 0.1, 0.30000000000000004]), np.array([0.0, 0.3, 0.4])]).size == 4
+
+
+def test_table1_report_csv_and_figures(table1_study, tmp_path):
+    figs = tmp_path / "figs"
+    result = run_isph("report", table1_study / "study.nc", "--csv", tmp_path / "t1.csv", "--plots", figs,
+                      cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    rows = list(csv.DictReader((tmp_path / "t1.csv").open()))
+    assert [r["case"] for r in rows] == list(RATES)
+    for column in ("viscosity_ratio", "scheme", "status", "y_c", "v_c", "paper_y_c", "paper_v_c", "rel_diff_y_c",
+                   "rel_diff_v_c", "t_pass", "v_c_at_pass", "rel_diff_v_c_at_pass"):
+        assert column in rows[0], column
+    paper = {"viscosity_ratio=10": (6.9818, -0.3578), "viscosity_ratio=100": (7.0217, -0.3565),
+             "scheme=WAM,viscosity_ratio=100": (7.8529, -0.3217)}
+    for r in rows:
+        rate = RATES[r["case"]]
+        py, pv = paper[r["case"]]
+        assert float(r["y_c"]) == pytest.approx(16 - 30 * rate, rel=1e-5)
+        assert float(r["paper_y_c"]) == py and float(r["paper_v_c"]) == pv
+        assert float(r["rel_diff_y_c"]) == pytest.approx((16 - 30 * rate - py) / py, rel=1e-4)
+        assert float(r["t_pass"]) == pytest.approx((16 - py) / rate, rel=1e-5)
+        assert float(r["rel_diff_v_c_at_pass"]) == pytest.approx((-rate - pv) / abs(pv), rel=1e-4)
+    names = sorted(p.name for p in figs.glob("*.png"))
+    assert names == ["omega.png", "v_c.png", "y_c.png"]  # x_c does not move; ω of the WAM case does
+    import matplotlib.image as mpimg
+
+    for p in figs.glob("*.png"):
+        assert p.stat().st_size > 10_000, p
+        image = mpimg.imread(p)
+        assert image.reshape(-1, image.shape[-1]).std(axis=0).max() > 0.05, p  # not a single colour
+
+
+def test_unreadable_inputs_are_named_and_skipped(table1_study, tmp_path):
+    good = table1_study / "runs" / "viscosity_ratio=10" / "run.nc"
+    truncated = tmp_path / "truncated.nc"
+    truncated.write_bytes(good.read_bytes()[: good.stat().st_size // 2])
+    garbage = tmp_path / "garbage.nc"
+    garbage.write_text("not a netcdf file\n")
+    result = run_isph("report", good, truncated, garbage, "--sample-time", "30", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "truncated.nc" in result.stderr and "garbage.nc" in result.stderr
+    assert "viscosity_ratio=10" in result.stdout and "Traceback" not in result.stderr
+    nothing = run_isph("report", truncated, garbage, tmp_path / "absent.nc", cwd=tmp_path)
+    assert nothing.returncode == 2 and "nothing to report" in nothing.stderr
+    assert "absent.nc" in nothing.stderr
+
+
+def test_observed_order():
+    f = lambda h: 1.0 + 3.0 * h ** 2  # noqa: E731
+    assert rep.observed_order([1 / 8, 1 / 16, 1 / 32], [f(1 / 8), f(1 / 16), f(1 / 32)]) == pytest.approx(2.0)
+    assert rep.observed_order([0.2, 0.125, 0.1], [f(0.2), f(0.125), f(0.1)]) == pytest.approx(2.0, rel=1e-6)
+    assert math.isnan(rep.observed_order([0.2, 0.1, 0.05], [1.0, 2.0, 1.5]))  # oscillating
+
+
+def test_resolution_study_gets_changes_and_an_order():
+    cases = []
+    for n in (8, 12, 18, 27):
+        h = 1.0 / n
+        t = np.array([0.0, 1.0])
+        y = np.array([[16.0], [10.0 + 2.0 * h]])
+        v = np.array([[0.0], [-0.35 + 0.5 * h ** 2]])
+        cases.append(rep.CaseData(f"resolution={n}", "-", "completed", {"numerics": {"resolution": n}}, ["disc"], t,
+                                  {"body_y": y, "body_v": v}, {"numerics.resolution": n}))
+    data = rep.ReportInput(cases, ["numerics.resolution"], 1.0, None)
+    columns, rows = rep.build_table(data)
+    assert "order_y_c" in columns and "change_v_c" in columns
+    finest = rows[-1]
+    assert finest["resolution"] == 27
+    assert finest["order_y_c"] == pytest.approx(1.0, rel=1e-6)
+    assert finest["order_v_c"] == pytest.approx(2.0, rel=1e-6)
+    assert math.isnan(rows[0]["order_y_c"])
+    assert rows[0]["change_y_c"] == pytest.approx(2.0 / 8 - 2.0 / 12)
