@@ -3,7 +3,7 @@ implicit viscous predictor.
 
 Both systems are assembled as symmetric CSR matrices (graph Laplacians, plus a positive diagonal for
 the viscous one). The Krylov path is conjugate gradients preconditioned by smoothed-aggregation AMG
-(pyamg); the hierarchy is kept across steps and rebuilt only when the iteration count has grown, since
+(pyamg), or by the diagonal alone for the well-conditioned viscous system; the AMG hierarchy is kept across steps and rebuilt only when the iteration count has grown, since
 the matrix changes little from one step to the next and a slightly stale preconditioner is still a
 symmetric positive definite one. The Jacobi path is the paper's. Every solve reports its iterations and
 final relative residual; hitting the iteration cap raises ``SolverDidNotConverge``.
@@ -108,6 +108,44 @@ def filtered_matrix(data, indices, indptr, theta):
     return out_data, out_indices, counts.astype(np.int32)
 
 
+@njit(cache=True)
+def _dot(a, b):
+    s = 0.0
+    for i in range(a.shape[0]):
+        s += a[i] * b[i]
+    return s
+
+
+@njit(cache=True)
+def _diagonal_pcg(data, indices, indptr, b, x, r, z, p, q, tol, bnorm, max_iter):
+    """Conjugate gradients preconditioned by the diagonal (stored first in each row); serial dot
+    products keep the result independent of the thread count."""
+    n = b.shape[0]
+    csr_matvec(data, indices, indptr, x, q)
+    for i in range(n):
+        r[i] = b[i] - q[i]
+        z[i] = r[i] / data[indptr[i]]
+        p[i] = z[i]
+    rz = _dot(r, z)
+    rel = math.sqrt(_dot(r, r)) / bnorm
+    it = 0
+    while rel > tol and it < max_iter:
+        csr_matvec(data, indices, indptr, p, q)
+        alpha = rz / _dot(p, q)
+        for i in range(n):
+            x[i] += alpha * p[i]
+            r[i] -= alpha * q[i]
+            z[i] = r[i] / data[indptr[i]]
+        rz_new = _dot(r, z)
+        beta = rz_new / rz
+        rz = rz_new
+        for i in range(n):
+            p[i] = z[i] + beta * p[i]
+        it += 1
+        rel = math.sqrt(_dot(r, r)) / bnorm
+    return it, rel
+
+
 class SymmetricSolver:
     """Solves A x = b for a symmetric positive (semi-)definite CSR matrix, warm-started.
 
@@ -117,8 +155,8 @@ class SymmetricSolver:
 
     def __init__(self, method: str, tol: float, max_iter: int, singular: bool, name: str,
                  filter_theta: float = 0.2):
-        if method not in ("cg", "jacobi"):
-            raise ValueError(f"unknown solver {method!r}; allowed: cg, jacobi")
+        if method not in ("cg", "diagonal_cg", "jacobi"):
+            raise ValueError(f"unknown solver {method!r}; allowed: cg, diagonal_cg, jacobi")
         self.method = method
         self.tol = tol
         self.max_iter = max_iter
@@ -132,6 +170,7 @@ class SymmetricSolver:
         self.last_residual = 0.0
         self._tmp = None
         self._resid = None
+        self._work = None
 
     def _preconditioner(self, A: sp.csr_matrix, force: bool):
         import pyamg
@@ -172,6 +211,8 @@ class SymmetricSolver:
             return 0, 0.0
         if self.method == "jacobi":
             its, rel = self._solve_jacobi(A, b, x, bnorm)
+        elif self.method == "diagonal_cg":
+            its, rel = self._solve_diagonal_cg(A, b, x, bnorm)
         else:
             its, rel = self._solve_cg(A, b, x, bnorm)
         if self.singular:
@@ -191,6 +232,14 @@ class SymmetricSolver:
             self._resid = np.empty(n)
         return _jacobi(A.data, A.indices, A.indptr, b, x, self._tmp, self._resid, self.tol, bnorm,
                        self.max_iter, 10, self.singular)
+
+    def _solve_diagonal_cg(self, A, b, x, bnorm):
+        n = b.shape[0]
+        if self._work is None or self._work.shape[1] != n:
+            self._work = np.empty((4, n))
+        w = self._work
+        return _diagonal_pcg(A.data, A.indices, A.indptr, b, x, w[0], w[1], w[2], w[3], self.tol, bnorm,
+                             self.max_iter)
 
     def _solve_cg(self, A, b, x, bnorm):
         its, rel = self._pcg(A, b, x, bnorm, force_setup=False)
