@@ -221,10 +221,10 @@ def run(
         print("isph run: abandoned by a second Ctrl-C; no run file written", file=sys.stderr)
         raise typer.Exit(130) from None
     reporter.finish(record, written)
-    if written is not None and record.status == "completed":
-        checkpoint_path.unlink(missing_ok=True)  # the run file is complete; the checkpoint is spent
-        if resume is not None and Path(resume).resolve() != checkpoint_path.resolve():
-            pass  # a checkpoint given by the user elsewhere is left where it is
+    if written is not None and record.status != "interrupted":
+        # complete, or failed (a resumed run would fail the same way): the checkpoint beside the run file
+        # is spent; one given to --resume from elsewhere is left where it is
+        checkpoint_path.unlink(missing_ok=True)
     elif checkpoint_path.exists():
         reporter.note(f"isph run: checkpoint {checkpoint_path}; continue with: isph run --resume {checkpoint_path}")
     if written is None:

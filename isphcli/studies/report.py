@@ -1,7 +1,7 @@
 """``isph report``: tables (CSV) and figures (PNG) from run files and study files; never runs anything.
 
-Inputs: run files (``run.nc``), study files (``study.nc``) and sweep directories (their ``study.nc``, or
-their ``runs/*/run.nc`` when it is missing). A file that cannot be read is named on standard error and
+Inputs: run files (``run.nc``), study files (``study.nc``) and sweep directories (their ``runs/*/run.nc``
+with the study's metadata from ``sweep.json``; their ``study.nc`` when there are no run files). A file that cannot be read is named on standard error and
 skipped.
 
 The table has one row per case and body, with the varied parameters, the status and x_c, y_c, u_c, v_c,
@@ -94,16 +94,23 @@ def _read_path(path: Path, warn) -> tuple[list[CaseData], dict]:
     from ..output.runfile import RunFileError, read_run_file
 
     if path.is_dir():
-        if (path / "study.nc").exists():
-            return _read_path(path / "study.nc", warn)
-        runs = sorted(path.glob("runs/*/run.nc")) or sorted(path.glob("*/run.nc")) or sorted(path.glob("*.nc"))
+        # a sweep directory: its run files (always current; study.nc may predate a killed sweep's last
+        # cases), in the study's order, with the study's metadata from sweep.json
+        from .sweep import read_summary
+
+        summary = read_summary(path)
+        runs = sorted(path.glob("runs/*/run.nc")) or sorted(path.glob("*/run.nc"))
         if not runs:
-            warn(f"{path}: no study.nc and no run files in this directory")
+            if (path / "study.nc").exists():
+                return _read_path(path / "study.nc", warn)
+            warn(f"{path}: no run files and no study.nc in this directory")
             return [], {}
-        cases, meta = [], {}
+        order = {cid: i for i, cid in enumerate(summary.get("case_order") or [])}
+        runs.sort(key=lambda r: (order.get(r.parent.name, len(order)), r.parent.name))
+        cases = []
         for run in runs:
-            c, m = _read_path(run, warn)
-            cases += c
+            cases += _read_path(run, warn)[0]
+        meta = {k: summary.get(k) for k in ("sample_time", "reference", "varied_keys") if summary.get(k) is not None}
         return cases, meta
     if not path.exists():
         warn(f"{path}: no such file")

@@ -148,3 +148,17 @@ def test_resolution_study_gets_changes_and_an_order():
     assert finest["order_v_c"] == pytest.approx(2.0, rel=1e-6)
     assert math.isnan(rows[0]["order_y_c"])
     assert rows[0]["change_y_c"] == pytest.approx(2.0 / 8 - 2.0 / 12)
+
+
+def test_a_sweep_directory_is_read_from_its_run_files(table1_study, tmp_path):
+    import json
+
+    (table1_study / "study.nc").unlink()
+    (table1_study / "sweep.json").write_text(json.dumps({
+        "case_order": list(RATES), "sample_time": 30, "reference": "table1",
+        "varied_keys": ["numerics.scheme", "numerics.viscosity_ratio"]}))
+    result = run_isph("report", table1_study, "--csv", tmp_path / "d.csv", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    rows = list(csv.DictReader((tmp_path / "d.csv").open()))
+    assert [r["case"] for r in rows] == list(RATES) and rows[2]["scheme"] == "WAM"
+    assert float(rows[0]["paper_y_c"]) == 6.9818
