@@ -534,7 +534,10 @@ def _run_on_cluster(todo, cases, study, out_dir, jobs, scheduler, checkpoint_eve
                 try:
                     processing = client.processing()
                     keys = {f.key for f in pending}
-                    running = sum(1 for ks in processing.values() for k in ks if k in keys)
+                    # a worker may hold a queued task beside the one it runs: count at most its threads
+                    nthreads = client.nthreads()
+                    running = sum(min(sum(1 for k in ks if k in keys), nthreads.get(w, 1))
+                                  for w, ks in processing.items())
                 except Exception:
                     running = min(len(pending), jobs)
                 monitor.update(running)
