@@ -77,15 +77,13 @@ def test_killed_sweep_resumes_without_recomputing_finished_cases(tmp_path):
 
 
 def test_stopped_sweep_keeps_a_checkpoint_and_resumes_from_it(tmp_path):
-    study = write_study(tmp_path, vary={"numerics.viscosity_ratio": [100]}, set_={"time.end": 3.0})
+    study = write_study(tmp_path, vary={"numerics.viscosity_ratio": [100]}, set_={"time.end": 4.0})
     out = tmp_path / "out"
-    proc = start_isph("sweep", study, "-o", out, "--jobs", "1", cwd=tmp_path)
-    progress = out / "sweep.json"
+    # a checkpoint every 3 s: the first one says the case is past set-up and compilation, and stepping
+    proc = start_isph("sweep", study, "-o", out, "--jobs", "1", "--checkpoint-every", "0.05", cwd=tmp_path)
+    checkpoint = out / "runs" / "viscosity_ratio=100" / "run.ckpt.npz"
     try:
-        wait_for(lambda: progress.exists() and "queued" in progress.read_text(), 120, "the sweep to start")
-        import time
-
-        time.sleep(5)  # into the run
+        wait_for(checkpoint.exists, 300, "the case to be stepping")
         kill_group(proc, signal.SIGINT)  # Ctrl-C on a terminal reaches the whole group
         _, err = proc.communicate(timeout=120)
     finally:
@@ -98,7 +96,7 @@ def test_stopped_sweep_keeps_a_checkpoint_and_resumes_from_it(tmp_path):
     assert rerun.returncode == 0, rerun.stderr
     assert "resumed from step" in rerun.stderr
     done = body_series(case / "run.nc")
-    assert done["status"] == "completed" and abs(done["time"][-1] - 3.0) < 1e-9
+    assert done["status"] == "completed" and abs(done["time"][-1] - 4.0) < 1e-9
     assert not (case / "run.ckpt.npz").exists()
 
 
