@@ -350,7 +350,9 @@ class SweepMonitor:
             self.done += 1
         else:
             self.failed += 1
-        self.case_times.append(wall_s)
+        # the case's own wall time (from submission it would include its time in the queue)
+        own = summary.get("wall_time_s")
+        self.case_times.append(float(own) if isinstance(own, (int, float)) and own > 0 else wall_s)
         steps = summary.get("steps")
         resumed = summary.get("resumed_from_step")
         extra = f", resumed from step {resumed}" if resumed is not None else ""
