@@ -79,11 +79,16 @@ def _explicit_predictor(u, v, visc_x, visc_y, rho, gx_eff, gy_eff, phase, wall_u
 
 
 @njit(cache=True, parallel=True)
-def _effective_gravity(rho, gx, gy, rho_fluid, reduce_x, reduce_y, out_x, out_y):
-    """Body force per unit mass: g, or (1 − ρ_f/ρ_i) g along the axes whose hydrostatic part ρ_f g·r the
-    reduced form carries analytically (walled axes; along a periodic axis no such pressure exists)."""
-    for i in prange(rho.shape[0]):
-        f = 1.0 - rho_fluid / rho[i]
+def _effective_gravity(material_density, gx, gy, rho_fluid, reduce_x, reduce_y, out_x, out_y):
+    """Body force per unit mass: g, or (1 − ρ_f/ρ_i⁰) g along the axes whose hydrostatic part ρ_f g·r the
+    reduced form carries analytically (walled axes; along a periodic axis no such pressure exists).
+
+    ρ_i⁰ is the particle's material density (its phase's, or the blend of Eqs. 7–8 with blend_density),
+    not m_i ψ_i: the number density of a fluid particle sliding along a body fluctuates with the body's
+    particle spacing, and weighing that fluctuation as excess mass would give the fluid near the body a
+    spurious buoyancy."""
+    for i in prange(material_density.shape[0]):
+        f = 1.0 - rho_fluid / material_density[i]
         out_x[i] = f * gx if reduce_x else gx
         out_y[i] = f * gy if reduce_y else gy
 
@@ -254,6 +259,7 @@ class StepSolver:
         self.gx_eff, self.gy_eff = f(), f()
         self.rhs_u, self.rhs_v = f(), f()
         self.colour = (self.p.phase == SOLID).astype(np.float64)
+        self.material_density = self.p.rest_density.copy()
         self.is_wall = self.p.phase == WALL
         self.movable = self.p.phase == FLUID
         self.wall_u = np.where(self.is_wall, self.p.u, 0.0)
@@ -392,7 +398,9 @@ class StepSolver:
 
         T.start("properties")
         self.refresh_fields(px, py, with_viscous_force=not self.implicit)
-        _effective_gravity(self.rho, self.gx, self.gy, self.rho_fluid, self.reduce_x, self.reduce_y,
+        if self.blend_density:
+            properties.blend_density(self.chat, self.rho_solid, self.rho_fluid, self.scheme, self.material_density)
+        _effective_gravity(self.material_density, self.gx, self.gy, self.rho_fluid, self.reduce_x, self.reduce_y,
                            self.gx_eff, self.gy_eff)
 
         # Eq. (21): viscous predictor

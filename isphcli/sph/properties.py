@@ -23,6 +23,12 @@ def blend_viscosity(colour_smoothed, mu_solid, mu_fluid, scheme, mu):
 
 
 @njit(cache=True, parallel=True)
+def blend_density(colour_smoothed, rho_solid, rho_fluid, scheme, out):
+    for i in prange(out.shape[0]):
+        out[i] = blend(colour_smoothed[i], rho_solid, rho_fluid, scheme)
+
+
+@njit(cache=True, parallel=True)
 def density(mass, psi, rest_density, colour_smoothed, rho_solid, rho_fluid, scheme, blended, rho):
     """ρ_i = m_i ψ_i (Eq. 23). With ``blended`` the particle's phase density ρ_i⁰ is replaced by the
     scheme's blend of ĉ_i, keeping the particle's compression m_i ψ_i / ρ_i⁰."""

@@ -1,0 +1,61 @@
+"""Step cost against particle count on the SDD box (implicit viscous predictor by default).
+
+    python benchmarks/scaling.py [--resolutions 8 12 18 24 36] [--steps 20] [--viscous implicit]
+
+For each resolution prints particles, steps, wall time per step, particle-steps per second and the phase
+shares, then the exponent b of a least-squares fit  time per step ∝ particles^b.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--resolutions", type=float, nargs="+", default=[8, 12, 18, 24, 36])
+    ap.add_argument("--steps", type=int, default=20)
+    ap.add_argument("--viscous", default="implicit", choices=["explicit", "implicit"])
+    ap.add_argument("--warm-steps", type=int, default=3, help="untimed steps first (compile, moving disc)")
+    args = ap.parse_args(argv)
+
+    from isphcli.cases.builders import build
+    from isphcli.config.models import CaseConfig
+    from isphcli.step import StepSolver
+
+    rows = []
+    for res in args.resolutions:
+        raw = yaml.safe_load((ROOT / "configs" / "sdd.yaml").read_text())
+        raw["numerics"].update(resolution=res, viscous=args.viscous)
+        solver = StepSolver(CaseConfig.model_validate(raw), build(CaseConfig.model_validate(raw)))
+        for _ in range(args.warm_steps):
+            solver.advance(solver.time_step())
+        solver.timer.totals.clear()
+        t0 = time.perf_counter()
+        for _ in range(args.steps):
+            solver.advance(solver.time_step())
+        per_step = (time.perf_counter() - t0) / args.steps
+        totals = solver.timer.totals
+        total = sum(totals.values())
+        shares = ", ".join(f"{k} {100 * v / total:.0f}%" for k, v in sorted(totals.items(), key=lambda kv: -kv[1])[:5])
+        rows.append((solver.n, per_step))
+        print(f"D/dx {res:5.1f}  particles {solver.n:9,d}  steps {args.steps}  {1e3 * per_step:9.1f} ms/step  "
+              f"{solver.n / per_step:.3e} particle-steps/s  [{shares}]", flush=True)
+    if len(rows) >= 2:
+        n, t = np.array(rows).T
+        b = np.polyfit(np.log(n), np.log(t), 1)[0]
+        print(f"cost exponent: time per step ∝ particles^{b:.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.path.insert(0, str(ROOT))
+    sys.exit(main())
