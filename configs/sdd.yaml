@@ -21,5 +21,5 @@ numerics:
   cfl: 0.125
 time:
   end: 30.0
-  interval: 0.05
+  interval: 0.1
   frame_interval: 5.0

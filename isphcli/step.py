@@ -25,7 +25,7 @@ from .sph import operators as op
 from .sph import properties, rigid, shifting
 from .sph.kernels import QUINTIC_SUPPORT
 from .sph.linear import SolverDidNotConverge, SymmetricSolver
-from .sph.neighbors import NeighborList
+from .sph.neighbors import NeighborList, wrap
 
 
 class SimulationUnstable(RuntimeError):
@@ -41,12 +41,8 @@ def _predict_positions(x, y, u, v, sx, sy, phase, dt, box, out_x, out_y):
             continue
         px = x[i] + dt * u[i] + sx[i]
         py = y[i] + dt * v[i] + sy[i]
-        if per_x:
-            px = lo_x + (px - lo_x) % len_x
-        if per_y:
-            py = lo_y + (py - lo_y) % len_y
-        out_x[i] = px
-        out_y[i] = py
+        out_x[i] = wrap(px, lo_x, len_x, per_x)
+        out_y[i] = wrap(py, lo_y, len_y, per_y)
 
 
 @njit(cache=True, parallel=True)
@@ -58,12 +54,8 @@ def _final_positions(x, y, u_old, v_old, u, v, sx, sy, phase, dt, box):
             continue
         px = x[i] + 0.5 * dt * (u_old[i] + u[i]) + sx[i]
         py = y[i] + 0.5 * dt * (v_old[i] + v[i]) + sy[i]
-        if per_x:
-            px = lo_x + (px - lo_x) % len_x
-        if per_y:
-            py = lo_y + (py - lo_y) % len_y
-        x[i] = px
-        y[i] = py
+        x[i] = wrap(px, lo_x, len_x, per_x)
+        y[i] = wrap(py, lo_y, len_y, per_y)
 
 
 @njit(cache=True, parallel=True)

@@ -40,6 +40,22 @@ def minimum_image(dx, length, periodic):
 
 
 @njit(cache=True, inline="always")
+def separation(x, y, i, j, len_x, len_y, per_x, per_y):
+    """r_ij = r_i − r_j by the minimum image, and its length."""
+    dx = minimum_image(x[i] - x[j], len_x, per_x)
+    dy = minimum_image(y[i] - y[j], len_y, per_y)
+    return dx, dy, math.sqrt(dx * dx + dy * dy)
+
+
+@njit(cache=True, inline="always")
+def wrap(value, lo, length, periodic):
+    """Fold a coordinate back into [lo, lo + length) along a periodic axis."""
+    if periodic:
+        return lo + (value - lo) % length
+    return value
+
+
+@njit(cache=True, inline="always")
 def _cell_coordinate(x, lo, cell, n, periodic, length):
     c = int(math.floor((x - lo) / cell))
     if periodic:

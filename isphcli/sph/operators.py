@@ -12,7 +12,7 @@ import math
 from numba import njit, prange
 
 from .kernels import cubic_w, quintic_dwdr, quintic_w
-from .neighbors import minimum_image
+from .neighbors import separation
 
 DIM = 2
 ETA2_FACTOR = 0.01  # η² = 0.01 h² in the Laplacian's denominator (Eq. 15)
@@ -31,9 +31,7 @@ def number_density_and_colour(x, y, box, start, index, h, colour, psi, colour_sm
         den = c0
         for k in range(start[i], start[i + 1]):
             j = index[k]
-            dx = minimum_image(x[i] - x[j], len_x, per_x)
-            dy = minimum_image(y[i] - y[j], len_y, per_y)
-            r = math.sqrt(dx * dx + dy * dy)
+            dx, dy, r = separation(x, y, i, j, len_x, len_y, per_x, per_y)
             s += quintic_w(r, h)
             wc = cubic_w(r, h)
             num += colour[j] * wc
@@ -108,9 +106,7 @@ def correction_tensor(x, y, box, start, index, h, volume, by_moment, a_inv, a_tr
         moment = 0.0
         for k in range(start[i], start[i + 1]):
             j = index[k]
-            dx = minimum_image(x[i] - x[j], len_x, per_x)
-            dy = minimum_image(y[i] - y[j], len_y, per_y)
-            r = math.sqrt(dx * dx + dy * dy)
+            dx, dy, r = separation(x, y, i, j, len_x, len_y, per_x, per_y)
             if r <= 0.0:
                 continue
             f = -volume[j] * quintic_dwdr(r, h) / r
@@ -137,9 +133,7 @@ def correction_tensor_and_viscous_force(x, y, box, start, index, h, volume, by_m
         own_wall = wall_axis[i] >= 0
         for k in range(start[i], start[i + 1]):
             j = index[k]
-            dx = minimum_image(x[i] - x[j], len_x, per_x)
-            dy = minimum_image(y[i] - y[j], len_y, per_y)
-            r = math.sqrt(dx * dx + dy * dy)
+            dx, dy, r = separation(x, y, i, j, len_x, len_y, per_x, per_y)
             if r <= 0.0:
                 continue
             dw = quintic_dwdr(r, h)
@@ -168,9 +162,7 @@ def gradient(x, y, box, start, index, h, volume, a_inv, f, grad_x, grad_y):
         by = 0.0
         for k in range(start[i], start[i + 1]):
             j = index[k]
-            dx = minimum_image(x[i] - x[j], len_x, per_x)
-            dy = minimum_image(y[i] - y[j], len_y, per_y)
-            r = math.sqrt(dx * dx + dy * dy)
+            dx, dy, r = separation(x, y, i, j, len_x, len_y, per_x, per_y)
             if r <= 0.0:
                 continue
             c = volume[j] * (f[j] - f[i]) * quintic_dwdr(r, h) / r
@@ -191,9 +183,7 @@ def divergence(x, y, box, start, index, h, volume, a_inv, u, v, div):
         byy = 0.0
         for k in range(start[i], start[i + 1]):
             j = index[k]
-            dx = minimum_image(x[i] - x[j], len_x, per_x)
-            dy = minimum_image(y[i] - y[j], len_y, per_y)
-            r = math.sqrt(dx * dx + dy * dy)
+            dx, dy, r = separation(x, y, i, j, len_x, len_y, per_x, per_y)
             if r <= 0.0:
                 continue
             c = volume[j] * quintic_dwdr(r, h) / r
@@ -214,9 +204,7 @@ def laplacian(x, y, box, start, index, h, volume, a_trace, kappa, f, out):
         s = 0.0
         for k in range(start[i], start[i + 1]):
             j = index[k]
-            dx = minimum_image(x[i] - x[j], len_x, per_x)
-            dy = minimum_image(y[i] - y[j], len_y, per_y)
-            r = math.sqrt(dx * dx + dy * dy)
+            dx, dy, r = separation(x, y, i, j, len_x, len_y, per_x, per_y)
             if r <= 0.0:
                 continue
             s += volume[j] * harmonic_mean(kappa[i], kappa[j]) * (f[i] - f[j]) * laplacian_pair_factor(r, h)
@@ -235,9 +223,7 @@ def viscous_force(x, y, box, start, index, h, volume, a_trace, mu, u, v, wall_ax
         own_wall = wall_axis[i] >= 0
         for k in range(start[i], start[i + 1]):
             j = index[k]
-            dx = minimum_image(x[i] - x[j], len_x, per_x)
-            dy = minimum_image(y[i] - y[j], len_y, per_y)
-            r = math.sqrt(dx * dx + dy * dy)
+            dx, dy, r = separation(x, y, i, j, len_x, len_y, per_x, per_y)
             if r <= 0.0:
                 continue
             c = volume[j] * harmonic_mean(mu[i], mu[j]) * laplacian_pair_factor(r, h)
@@ -263,9 +249,7 @@ def viscous_transpose_force(x, y, box, start, index, h, volume, a_inv, mu, u, v,
         byy = 0.0
         for k in range(start[i], start[i + 1]):
             j = index[k]
-            dx = minimum_image(x[i] - x[j], len_x, per_x)
-            dy = minimum_image(y[i] - y[j], len_y, per_y)
-            r = math.sqrt(dx * dx + dy * dy)
+            dx, dy, r = separation(x, y, i, j, len_x, len_y, per_x, per_y)
             if r <= 0.0:
                 continue
             c = volume[j] * quintic_dwdr(r, h) / r
@@ -304,9 +288,7 @@ def assemble_laplacian_matrix(x, y, box, start, index, h, volume, kappa, data, i
         diag = 0.0
         for k in range(start[i], start[i + 1]):
             j = index[k]
-            dx = minimum_image(x[i] - x[j], len_x, per_x)
-            dy = minimum_image(y[i] - y[j], len_y, per_y)
-            r = math.sqrt(dx * dx + dy * dy)
+            dx, dy, r = separation(x, y, i, j, len_x, len_y, per_x, per_y)
             kij = 0.0
             if r > 0.0:
                 kij = -volume[i] * volume[j] * harmonic_mean(kappa[i], kappa[j]) * laplacian_pair_factor(r, h)

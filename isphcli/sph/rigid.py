@@ -11,7 +11,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .neighbors import minimum_image
+from .neighbors import minimum_image, wrap
 
 
 @njit(cache=True)
@@ -110,12 +110,8 @@ def place_rigid(body_start, body_particles, offset_x, offset_y, ref_x, ref_y, th
             i = body_particles[s]
             px = ref_x[b] + c * offset_x[i] - s_ * offset_y[i]
             py = ref_y[b] + s_ * offset_x[i] + c * offset_y[i]
-            if per_x:
-                px = lo_x + (px - lo_x) % len_x
-            if per_y:
-                py = lo_y + (py - lo_y) % len_y
-            x[i] = px
-            y[i] = py
+            x[i] = wrap(px, lo_x, len_x, per_x)
+            y[i] = wrap(py, lo_y, len_y, per_y)
 
 
 def contact_forces(ref_x, ref_y, radius, box, walls, contact_range, stiffness):

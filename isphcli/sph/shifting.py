@@ -4,7 +4,7 @@ import math
 
 from numba import njit, prange
 
-from .neighbors import minimum_image
+from .neighbors import separation
 
 
 @njit(cache=True, parallel=True)
@@ -25,9 +25,7 @@ def shifting_displacement(x, y, box, start, index, support, movable, coefficient
         count = 0
         for k in range(start[i], start[i + 1]):
             j = index[k]
-            dx = minimum_image(x[i] - x[j], len_x, per_x)
-            dy = minimum_image(y[i] - y[j], len_y, per_y)
-            r = math.sqrt(dx * dx + dy * dy)
+            dx, dy, r = separation(x, y, i, j, len_x, len_y, per_x, per_y)
             if r <= 0.0 or r >= support:
                 continue
             r3 = r * r * r
