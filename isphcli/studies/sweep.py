@@ -426,6 +426,8 @@ def sweep(study: Study, out_dir: Path, *, jobs: int | None = None, scheduler: st
 
 
 def _sweep_locked(study, out_dir, jobs, scheduler, checkpoint_every_s, quiet, assemble_study) -> SweepResult:
+    for stale in out_dir.glob(".*.tmp"):  # a summary or study file half-written by a killed sweep; we hold the lock
+        stale.unlink(missing_ok=True)
     planned = plan(study, out_dir)
     previous = read_summary(out_dir).get("cases", {})
     cases = {c.case_id: dict(previous.get(c.case_id, {})) for c in planned}
