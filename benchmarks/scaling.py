@@ -24,6 +24,7 @@ def main(argv=None) -> int:
     ap.add_argument("--resolutions", type=float, nargs="+", default=[8, 12, 18, 24, 36])
     ap.add_argument("--steps", type=int, default=20)
     ap.add_argument("--viscous", default="implicit", choices=["explicit", "implicit"])
+    ap.add_argument("--viscous-preconditioner", default="diagonal", choices=["diagonal", "amg"])
     ap.add_argument("--warm-steps", type=int, default=3, help="untimed steps first (compile, moving disc)")
     args = ap.parse_args(argv)
 
@@ -34,7 +35,8 @@ def main(argv=None) -> int:
     rows = []
     for res in args.resolutions:
         raw = yaml.safe_load((ROOT / "configs" / "sdd.yaml").read_text())
-        raw["numerics"].update(resolution=res, viscous=args.viscous)
+        raw["numerics"].update(resolution=res, viscous=args.viscous,
+                               viscous_preconditioner=args.viscous_preconditioner)
         solver = StepSolver(CaseConfig.model_validate(raw), build(CaseConfig.model_validate(raw)))
         for _ in range(args.warm_steps):
             solver.advance(solver.time_step())

@@ -280,7 +280,8 @@ class StepSolver:
                                                num.pressure_max_iterations, singular=True, name="pressure")
         # measured on the SDD at D/Δx = 10: the diagonal preconditioner needs 14–15 iterations at
         # λ_μ = 100 and 1000 against 8 for AMG, but no set-up and a cheaper iteration (15–30 ms against 52)
-        self.viscous_solver = SymmetricSolver("diagonal_cg", num.viscous_tolerance, num.viscous_max_iterations,
+        self.viscous_solver = SymmetricSolver("diagonal_cg" if num.viscous_preconditioner == "diagonal" else "cg",
+                                              num.viscous_tolerance, num.viscous_max_iterations,
                                               singular=False, name="implicit viscous")
         self.timer = PhaseTimer()
         self.pressure_iterations = 0
