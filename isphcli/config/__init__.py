@@ -1,3 +1,5 @@
 """Case and study configuration: pydantic models, YAML loading, dotted overrides."""
 
-from .models import CaseConfig, StudyConfig  # noqa: F401
+from .models import CaseConfig, StudyConfig
+
+__all__ = ["CaseConfig", "StudyConfig"]

@@ -7,7 +7,6 @@ Vectors are returned through ``out`` arrays so that the time loop allocates noth
 Conventions: r_ij = r_i − r_j; ∇_i W_ij = W'(r) r_ij / r; V_j = 1/ψ_j; d = 2.
 """
 
-import math
 
 from numba import njit, prange
 

@@ -1,6 +1,5 @@
 """Particle shifting (Eq. 20)."""
 
-import math
 
 from numba import njit, prange
 

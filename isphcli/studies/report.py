@@ -25,7 +25,6 @@ import csv
 import io
 import math
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -33,6 +32,7 @@ import numpy as np
 import yaml
 
 from .assemble import dotted_value, differing_keys, parameter_names
+from ..output.atomic import write_bytes_atomic
 from .reference import table1_row
 
 CONVERGENCE_KEYS = {"numerics.resolution": "resolution", "numerics.cfl": "cfl"}
@@ -305,22 +305,8 @@ def table_csv(columns: list[str], rows: list[dict]) -> str:
     return buf.getvalue()
 
 
-def _atomic_bytes(path: Path, data: bytes) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def write_csv(path: Path, columns, rows) -> Path:
-    _atomic_bytes(path, table_csv(columns, rows).encode("utf-8"))
+    write_bytes_atomic(path, table_csv(columns, rows).encode("utf-8"))
     return path
 
 
@@ -387,7 +373,7 @@ def write_figures(data: ReportInput, out_dir: Path) -> list[Path]:
         fig.savefig(buf, format="png")
         plt.close(fig)
         path = out_dir / f"{label}.png"
-        _atomic_bytes(path, buf.getvalue())
+        write_bytes_atomic(path, buf.getvalue())
         written.append(path)
     return written
 

@@ -26,7 +26,6 @@ import math
 import os
 import signal
 import sys
-import tempfile
 import threading
 import time
 import uuid
@@ -38,6 +37,7 @@ import yaml
 from .. import __version__
 from ..config.loading import ConfigError, Study, config_hash, resolved_yaml
 from ..config.models import CaseConfig
+from ..output.atomic import write_text_atomic
 
 RUN_FILE = "run.nc"
 CONFIG_FILE = "config.yaml"
@@ -55,20 +55,6 @@ def default_output_dir(study: Study) -> Path:
 def case_config(config: CaseConfig) -> CaseConfig:
     """The config a sweep runs: the sweep decides where the run file goes, so ``output.path`` is cleared."""
     return config.model_copy(update={"output": config.output.model_copy(update={"path": None})})
-
-
-def _write_text_atomic(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 # --------------------------------------------------------------------------------------- one case
@@ -240,7 +226,7 @@ def _prepare(case: PlannedCase) -> None:
         stale.unlink(missing_ok=True)
     target = case.directory / CONFIG_FILE
     if not target.exists() or target.read_text(encoding="utf-8") != case.yaml_text:
-        _write_text_atomic(target, case.yaml_text)
+        write_text_atomic(target, case.yaml_text)
 
 
 # --------------------------------------------------------------------------------------- the cluster
@@ -402,7 +388,7 @@ def _write_summary(out_dir: Path, study: Study, cases: dict) -> None:
         "updated": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "cases": cases,
     }
-    _write_text_atomic(_summary_path(out_dir), json.dumps(doc, indent=2, default=str) + "\n")
+    write_text_atomic(_summary_path(out_dir), json.dumps(doc, indent=2, default=str) + "\n")
 
 
 def sweep(study: Study, out_dir: Path, *, jobs: int | None = None, scheduler: str | None = None,
