@@ -431,7 +431,8 @@ class StepSolver:
         # Eq. (24)
         T.start("pressure_solve")
         # warm start from the linear extrapolation 2pⁿ − pⁿ⁻¹ of the last two pressures
-        np.subtract(2.0 * P.p, self.p_previous, out=self.gpx)
+        np.multiply(P.p, 2.0, out=self.gpx)
+        self.gpx -= self.p_previous
         self.p_previous[:] = P.p
         P.p[:] = self.gpx
         try:
