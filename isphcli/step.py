@@ -24,7 +24,7 @@ from .particles import FLUID, SOLID, WALL
 from .sph import operators as op
 from .sph import properties, rigid, shifting
 from .sph.kernels import QUINTIC_SUPPORT
-from .sph.linear import SolverDidNotConverge, SymmetricSolver
+from .sph.linear import SolverDidNotConverge, StiffBlockPairCG, SymmetricSolver
 from .sph.neighbors import NeighborList, wrap
 
 
@@ -280,9 +280,13 @@ class StepSolver:
                                                num.pressure_max_iterations, singular=True, name="pressure")
         # measured on the SDD at D/Δx = 10: the diagonal preconditioner needs 14–15 iterations at
         # λ_μ = 100 and 1000 against 8 for AMG, but no set-up and a cheaper iteration (15–30 ms against 52)
-        self.viscous_solver = SymmetricSolver("diagonal_cg" if num.viscous_preconditioner == "diagonal" else "cg",
-                                              num.viscous_tolerance, num.viscous_max_iterations,
-                                              singular=False, name="implicit viscous")
+        if num.viscous_preconditioner == "stiff_block":
+            self.viscous_solver = StiffBlockPairCG(num.viscous_tolerance, num.viscous_max_iterations,
+                                                   name="implicit viscous")
+        else:
+            self.viscous_solver = SymmetricSolver(
+                "diagonal_cg" if num.viscous_preconditioner == "diagonal" else "cg", num.viscous_tolerance,
+                num.viscous_max_iterations, singular=False, name="implicit viscous")
         self.timer = PhaseTimer()
         self.pressure_iterations = 0
         self.pressure_residual = 0.0
@@ -491,8 +495,12 @@ class StepSolver:
         self.us[:] = P.u
         self.vs[:] = P.v
         try:
-            iu, _ = self.viscous_solver.solve(G, self.rhs_u, self.us)
-            iv, _ = self.viscous_solver.solve(G, self.rhs_v, self.vs)
+            if isinstance(self.viscous_solver, StiffBlockPairCG):
+                iu = self.viscous_solver.solve(G, self.rhs_u, self.rhs_v, self.us, self.vs)[0]
+                iv = 0
+            else:
+                iu, _ = self.viscous_solver.solve(G, self.rhs_u, self.us)
+                iv, _ = self.viscous_solver.solve(G, self.rhs_v, self.vs)
         except SolverDidNotConverge as exc:
             raise SimulationUnstable(str(exc)) from None
         self.viscous_iterations = iu + iv

@@ -172,10 +172,11 @@ class Numerics(_Strict):
     viscous: ViscousIntegration = _field(
         ViscousIntegration.explicit, "viscous predictor (Eq. 21): explicit (the paper's) or implicit backward Euler"
     )
-    viscous_preconditioner: Literal["diagonal", "amg"] = _field(
-        "diagonal",
-        "preconditioner of the conjugate gradients of the implicit viscous solve: the diagonal (no set-up) or "
-        "smoothed-aggregation AMG (fewer iterations as the resolution grows)",
+    viscous_preconditioner: Literal["stiff_block", "diagonal", "amg"] = _field(
+        "stiff_block",
+        "preconditioner of the conjugate gradients of the implicit viscous solve: stiff_block (exact sparse LU "
+        "of the rows dominated by their viscous coupling, the solid and its band, and the diagonal elsewhere; "
+        "both components in one pass), the diagonal alone, or smoothed-aggregation AMG",
     )
     viscous_tolerance: float = _field(1e-8, "relative residual of the implicit viscous solve", gt=0, lt=1)
     viscous_max_iterations: int = _field(2000, "iteration cap of the implicit viscous solve", ge=1)

@@ -266,3 +266,171 @@ class SymmetricSolver:
         x[:] = sol
         rel = float(np.linalg.norm(b - A @ sol)) / bnorm
         return count[0], rel
+
+
+@njit(cache=True, parallel=True)
+def csr_matvec_pair(data, indices, indptr, xa, xb, out_a, out_b):
+    """Two products with one matrix in one pass over its entries (the pass is bound by memory traffic)."""
+    for i in prange(indptr.shape[0] - 1):
+        sa = 0.0
+        sb = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            a = data[k]
+            j = indices[k]
+            sa += a * xa[j]
+            sb += a * xb[j]
+        out_a[i] = sa
+        out_b[i] = sb
+
+
+@njit(cache=True)
+def stiff_rows(data, indptr, threshold, mark):
+    """Rows whose off-diagonal magnitude exceeds ``threshold`` times the diagonal excess over it, i.e.
+    rows where the coupling, not the diagonal, dominates; returns their count."""
+    count = 0
+    for i in range(indptr.shape[0] - 1):
+        off = 0.0
+        for k in range(indptr[i] + 1, indptr[i + 1]):
+            off += abs(data[k])
+        excess = data[indptr[i]] - off
+        mark[i] = off > threshold * max(excess, 0.0)
+        if mark[i]:
+            count += 1
+    return count
+
+
+@njit(cache=True)
+def _pair_residual(b_a, b_b, q_a, q_b, r_a, r_b):
+    for i in range(b_a.shape[0]):
+        r_a[i] = b_a[i] - q_a[i]
+        r_b[i] = b_b[i] - q_b[i]
+
+
+@njit(cache=True)
+def _diagonal_part(data, indptr, r_a, r_b, z_a, z_b):
+    for i in range(r_a.shape[0]):
+        d = data[indptr[i]]
+        z_a[i] = r_a[i] / d
+        z_b[i] = r_b[i] / d
+
+
+@njit(cache=True)
+def _pair_update(alpha_a, alpha_b, p_a, p_b, q_a, q_b, x_a, x_b, r_a, r_b):
+    ra = 0.0
+    rb = 0.0
+    for i in range(p_a.shape[0]):
+        x_a[i] += alpha_a * p_a[i]
+        x_b[i] += alpha_b * p_b[i]
+        r_a[i] -= alpha_a * q_a[i]
+        r_b[i] -= alpha_b * q_b[i]
+        ra += r_a[i] * r_a[i]
+        rb += r_b[i] * r_b[i]
+    return math.sqrt(ra), math.sqrt(rb)
+
+
+@njit(cache=True)
+def _pair_direction(beta_a, beta_b, z_a, z_b, p_a, p_b):
+    for i in range(p_a.shape[0]):
+        p_a[i] = z_a[i] + beta_a * p_a[i]
+        p_b[i] = z_b[i] + beta_b * p_b[i]
+
+
+class StiffBlockPairCG:
+    """Conjugate gradients for two right-hand sides of one symmetric positive definite matrix (the two
+    velocity components of the implicit viscous predictor), both advanced with one pass over the matrix
+    per iteration.
+
+    Preconditioner: block Jacobi with two blocks. Rows dominated by their couplings (in the viscous
+    system: the solid's particles and, with WAM, the fluid band beside them, where μ is λ_μ times the
+    fluid's) form a small stiff block that is factorised exactly (sparse LU); every other row, dominated
+    by its mass term c_i, is scaled by its diagonal. The stiff block holds the large eigenvalues that make
+    the diagonal preconditioner's iteration count grow with λ_μ and with (D/Δx)², so the iteration count
+    no longer depends on either. The factorisation is redone at every solve (a few hundred to a few
+    thousand rows). The result does not depend on the thread count: the dot products are serial.
+    """
+
+    def __init__(self, tol: float, max_iter: int, name: str, stiff_threshold: float = 1.0):
+        self.tol = tol
+        self.max_iter = max_iter
+        self.name = name
+        self.stiff_threshold = stiff_threshold
+        self.method = "stiff_block_cg"
+        self.setups = 0
+        self.stiff_count = 0
+        self.last_iterations = 0
+        self.last_residual = 0.0
+        self._work = None
+        self._mark = None
+
+    def _factorise(self, A: sp.csr_matrix):
+        n = A.shape[0]
+        if self._mark is None or self._mark.shape[0] != n:
+            self._mark = np.zeros(n, np.bool_)
+        self.stiff_count = stiff_rows(A.data, A.indptr, self.stiff_threshold, self._mark)
+        if self.stiff_count == 0:
+            return None, None
+        rows = np.flatnonzero(self._mark)
+        block = A[rows][:, rows].tocsc()
+        self.setups += 1
+        return rows, spla.splu(block)
+
+    def solve(self, A: sp.csr_matrix, b_a: np.ndarray, b_b: np.ndarray, x_a: np.ndarray, x_b: np.ndarray):
+        """Overwrites x_a, x_b (warm starts) with the solutions; returns (iterations, worse relative residual)."""
+        n = A.shape[0]
+        norms = (float(np.linalg.norm(b_a)), float(np.linalg.norm(b_b)))
+        if not all(math.isfinite(v) for v in norms):
+            raise SolverDidNotConverge(f"{self.name} solve: right-hand side is not finite")
+        if self._work is None or self._work.shape[1] != n:
+            self._work = np.empty((8, n))
+        r_a, r_b, z_a, z_b, p_a, p_b, q_a, q_b = self._work
+        rows, lu = self._factorise(A)
+        data, indices, indptr = A.data, A.indices, A.indptr
+
+        def precondition():
+            _diagonal_part(data, indptr, r_a, r_b, z_a, z_b)
+            if lu is not None:
+                z = lu.solve(np.column_stack((r_a[rows], r_b[rows])))
+                z_a[rows] = z[:, 0]
+                z_b[rows] = z[:, 1]
+
+        bn_a = norms[0] if norms[0] > 0.0 else 1.0
+        bn_b = norms[1] if norms[1] > 0.0 else 1.0
+        if norms[0] == 0.0:
+            x_a[:] = 0.0
+        if norms[1] == 0.0:
+            x_b[:] = 0.0
+        csr_matvec_pair(data, indices, indptr, x_a, x_b, q_a, q_b)
+        _pair_residual(b_a, b_b, q_a, q_b, r_a, r_b)
+        rel_a = float(np.linalg.norm(r_a)) / bn_a
+        rel_b = float(np.linalg.norm(r_b)) / bn_b
+        precondition()
+        p_a[:] = z_a
+        p_b[:] = z_b
+        rz_a = _dot(r_a, z_a)
+        rz_b = _dot(r_b, z_b)
+        it = 0
+        while (rel_a > self.tol or rel_b > self.tol) and it < self.max_iter:
+            csr_matvec_pair(data, indices, indptr, p_a, p_b, q_a, q_b)
+            pq_a = _dot(p_a, q_a)
+            pq_b = _dot(p_b, q_b)
+            # a component already converged is frozen (alpha = 0) rather than iterated on round-off
+            alpha_a = rz_a / pq_a if rel_a > self.tol and pq_a > 0.0 else 0.0
+            alpha_b = rz_b / pq_b if rel_b > self.tol and pq_b > 0.0 else 0.0
+            ra, rb = _pair_update(alpha_a, alpha_b, p_a, p_b, q_a, q_b, x_a, x_b, r_a, r_b)
+            rel_a, rel_b = ra / bn_a, rb / bn_b
+            precondition()
+            new_a = _dot(r_a, z_a)
+            new_b = _dot(r_b, z_b)
+            beta_a = new_a / rz_a if alpha_a != 0.0 and rz_a > 0.0 else 0.0
+            beta_b = new_b / rz_b if alpha_b != 0.0 and rz_b > 0.0 else 0.0
+            rz_a, rz_b = new_a, new_b
+            _pair_direction(beta_a, beta_b, z_a, z_b, p_a, p_b)
+            it += 1
+        rel = max(rel_a, rel_b)
+        self.last_iterations, self.last_residual = it, rel
+        if not (rel <= self.tol):
+            raise SolverDidNotConverge(
+                f"{self.name} solve did not converge: relative residual {rel:.3e} > {self.tol:.1e} "
+                f"after {it} iterations (cap {self.max_iter})"
+            )
+        return it, rel
