@@ -22,6 +22,7 @@ from .cases.builders import Setup
 from .config.models import CaseConfig, GravityForm, LaplacianNormalisation, OperatorPositions, ProjectionWeights, Scheme, ViscousIntegration
 from .particles import FLUID, SOLID, WALL
 from .sph import operators as op
+from .sph import pair_cache as pc
 from .sph import properties, rigid, shifting
 from .sph.kernels import QUINTIC_SUPPORT
 from .sph.linear import SolverDidNotConverge, StiffBlockPairCG, SymmetricSolver
@@ -273,6 +274,7 @@ class StepSolver:
         self.new_omega = np.zeros(b.count)
         self.held = ~b.free
         self.all_bodies = np.ones(b.count, np.bool_)
+        self.pairs = pc.PairCache(n)
         self._matrix_capacity = 0
         self._ensure_matrix_capacity()
 
@@ -305,6 +307,7 @@ class StepSolver:
         self.refresh_fields(self.p.x, self.p.y)
 
     def _ensure_matrix_capacity(self):
+        self.pairs.ensure(self.nl.index.shape[0])
         need = self.nl.index.shape[0] + self.n
         if need > self._matrix_capacity:
             self._matrix_capacity = need
@@ -314,19 +317,23 @@ class StepSolver:
 
     def refresh_fields(self, x, y, with_viscous_force=False):
         """ψ, ĉ, V, a_i⁻¹, μ, ρ at the given positions (neighbour list must be valid there); optionally
-        the explicit viscous force of the current velocities in the same pass as a_i."""
-        s, ix = self.nl.start, self.nl.index
-        op.number_density_and_colour(x, y, self.box, s, ix, self.h, self.colour, self.psi, self.chat)
+        the explicit viscous force of the current velocities in the same pass as a_i. Fills the pair cache
+        that the step's later passes at these positions use."""
+        self._ensure_matrix_capacity()
+        C = self.pairs
+        s = self.nl.start
+        pc.pair_geometry(x, y, self.box, s, self.nl.index, self.h, self.colour, C.count, C.neighbour, C.dwr, C.lap,
+                         self.psi, self.chat)
         np.divide(1.0, self.psi, out=self.vol)
         properties.blend_viscosity(self.chat, self.mu_solid, self.mu_fluid, self.scheme, self.mu)
         if with_viscous_force:
-            op.correction_tensor_and_viscous_force(x, y, self.box, s, ix, self.h, self.vol, self.by_moment,
-                                                   self.a_inv, self.a_tr,
-                                                   self.singular, self.mu, self.p.u, self.p.v, self.wall_axis,
-                                                   self.wall_plane, self.beta_max, self.visc_x, self.visc_y)
+            pc.correction_tensor_and_viscous_force(x, y, self.box, s, C.count, C.neighbour, C.dwr, C.lap, self.vol,
+                                                   self.by_moment, self.a_inv, self.a_tr, self.singular, self.mu,
+                                                   self.p.u, self.p.v, self.wall_axis, self.wall_plane,
+                                                   self.beta_max, self.visc_x, self.visc_y)
         else:
-            op.correction_tensor(x, y, self.box, s, ix, self.h, self.vol, self.by_moment, self.a_inv, self.a_tr,
-                                 self.singular)
+            pc.correction_tensor(x, y, self.box, s, C.count, C.neighbour, C.dwr, C.lap, self.vol, self.by_moment,
+                                 self.a_inv, self.a_tr, self.singular)
         properties.density(self.mass, self.psi,
                            self.p.rest_density, self.chat, self.rho_solid, self.rho_fluid, self.scheme,
                            self.blend_density, self.rho)
@@ -350,11 +357,12 @@ class StepSolver:
             dt = min(dt, self.dt_max)
         return dt
 
-    def _build_matrix(self, x, y, kappa):
-        self._ensure_matrix_capacity()
-        nnz = self.nl.pairs + self.n
-        op.assemble_laplacian_matrix(x, y, self.box, self.nl.start, self.nl.index, self.h, self.vol, kappa,
-                                     self.mat_data, self.mat_indices, self.mat_indptr)
+    def _build_matrix(self, kappa):
+        """The graph Laplacian of κ over the pair cache (positions of the last ``refresh_fields``)."""
+        C = self.pairs
+        nnz = pc.matrix_row_pointers(C.count, self.mat_indptr)
+        pc.assemble_laplacian_matrix(self.nl.start, C.count, C.neighbour, C.lap, self.vol, kappa, self.mat_indptr,
+                                     self.mat_data, self.mat_indices)
         return sp.csr_matrix((self.mat_data[:nnz], self.mat_indices[:nnz], self.mat_indptr), shape=(self.n, self.n))
 
     def _place_bodies(self, ref_x, ref_y, theta, x, y):
@@ -424,12 +432,14 @@ class StepSolver:
 
         # Eqs. (22)–(23)
         T.start("pressure_assembly")
-        op.divergence(px, py, self.box, s, ix, self.h, self.vol, self.a_inv, self.us, self.vs, self.div)
+        C = self.pairs
+        pc.divergence(px, py, self.box, s, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, self.us, self.vs,
+                      self.div)
         _update_number_density(self.psi, self.div, dt, self.psi_star)
         properties.density(self.mass, self.psi_star, P.rest_density, self.chat, self.rho_solid, self.rho_fluid,
                            self.scheme, self.blend_density, self.rho_star)
         np.divide(1.0, self.rho_star, out=self.kappa)
-        G = self._build_matrix(px, py, self.kappa)
+        G = self._build_matrix(self.kappa)
         _pressure_rhs(self.div, self.vol, self.a_tr, dt, self.rhs)
 
         # Eq. (24)
@@ -446,7 +456,7 @@ class StepSolver:
 
         # Eq. (25)
         T.start("correction")
-        op.gradient(px, py, self.box, s, ix, self.h, self.vol, self.a_inv, P.p, self.gpx, self.gpy)
+        pc.gradient(px, py, self.box, s, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, P.p, self.gpx, self.gpy)
         _correct_velocity(self.u_free, self.v_free, self.gpx, self.gpy, self.rho_star, P.phase, dt, u, v)
 
         # Eqs. (9)–(12) and the body diagnostics
@@ -485,7 +495,7 @@ class StepSolver:
     def _implicit_predictor(self, px, py, dt):
         """Backward Euler in the viscous term: (I − Δt/(Re ρ) L_μ) u* = uⁿ + Δt g (Eq. 21, implicit)."""
         P = self.p
-        G = self._build_matrix(px, py, self.mu)
+        G = self._build_matrix(self.mu)
         if not self.transpose_term:
             self.extra_x[:] = 0.0
             self.extra_y[:] = 0.0
@@ -506,7 +516,8 @@ class StepSolver:
         self.viscous_iterations = iu + iv
         if self.held.any():
             # the force diagnostic of a held body needs its unconstrained predictor
-            op.viscous_force(px, py, self.box, self.nl.start, self.nl.index, self.h, self.vol, self.a_tr, self.mu,
+            C = self.pairs
+            pc.viscous_force(px, py, self.nl.start, C.count, C.neighbour, C.lap, self.vol, self.a_tr, self.mu,
                              self.us, self.vs, self.wall_axis, self.wall_plane, self.beta_max,
                              self.visc_x, self.visc_y)
             B = self.bodies

@@ -124,9 +124,7 @@ def _arrays_of(obj, prefix: str) -> dict[str, np.ndarray]:
 
 
 def _linear_solver_state(solver) -> dict:
-    return {"hierarchy": solver._hierarchy, "iterations_after_setup": solver._iterations_after_setup,
-            "setups": solver.setups, "last_iterations": solver.last_iterations,
-            "last_residual": solver.last_residual}
+    return solver.checkpoint_state()
 
 
 def _record_arrays(record: RunRecord) -> dict[str, np.ndarray]:
@@ -280,11 +278,7 @@ def restore_solver(solver, checkpoint: Checkpoint) -> None:
         state = checkpoint.solver_state.get(name)
         if state is None:
             continue
-        linear._hierarchy = state["hierarchy"]
-        linear._iterations_after_setup = state["iterations_after_setup"]
-        linear.setups = state["setups"]
-        linear.last_iterations = state["last_iterations"]
-        linear.last_residual = state["last_residual"]
+        linear.restore_checkpoint_state(state)
     for phase, seconds in checkpoint.loop.timer_totals.items():
         solver.timer.totals[phase] = seconds
 

@@ -172,6 +172,18 @@ class SymmetricSolver:
         self._resid = None
         self._work = None
 
+    def checkpoint_state(self) -> dict:
+        """What a restarted run needs to continue bit for bit: the kept AMG hierarchy and its counters."""
+        return {"hierarchy": self._hierarchy, "iterations_after_setup": self._iterations_after_setup,
+                "setups": self.setups, "last_iterations": self.last_iterations, "last_residual": self.last_residual}
+
+    def restore_checkpoint_state(self, state: dict) -> None:
+        self._hierarchy = state["hierarchy"]
+        self._iterations_after_setup = state["iterations_after_setup"]
+        self.setups = state["setups"]
+        self.last_iterations = state["last_iterations"]
+        self.last_residual = state["last_residual"]
+
     def _preconditioner(self, A: sp.csr_matrix, force: bool):
         import pyamg
 
@@ -299,38 +311,63 @@ def stiff_rows(data, indptr, threshold, mark):
     return count
 
 
-@njit(cache=True)
+REDUCTION_CHUNKS = 64  # fixed, so that a parallel sum is the same whatever the thread count
+
+
+@njit(cache=True, inline="always")
+def _chunk(c, n):
+    size = (n + REDUCTION_CHUNKS - 1) // REDUCTION_CHUNKS
+    return min(c * size, n), min((c + 1) * size, n)
+
+
+@njit(cache=True, parallel=True)
+def _pair_dots(a1, b1, a2, b2, partial):
+    """(a1·b1, a2·b2), summed in fixed chunks and then in chunk order."""
+    n = a1.shape[0]
+    for c in prange(REDUCTION_CHUNKS):
+        lo, hi = _chunk(c, n)
+        s1 = 0.0
+        s2 = 0.0
+        for i in range(lo, hi):
+            s1 += a1[i] * b1[i]
+            s2 += a2[i] * b2[i]
+        partial[c, 0] = s1
+        partial[c, 1] = s2
+    t1 = 0.0
+    t2 = 0.0
+    for c in range(REDUCTION_CHUNKS):
+        t1 += partial[c, 0]
+        t2 += partial[c, 1]
+    return t1, t2
+
+
+@njit(cache=True, parallel=True)
 def _pair_residual(b_a, b_b, q_a, q_b, r_a, r_b):
-    for i in range(b_a.shape[0]):
+    for i in prange(b_a.shape[0]):
         r_a[i] = b_a[i] - q_a[i]
         r_b[i] = b_b[i] - q_b[i]
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def _diagonal_part(data, indptr, r_a, r_b, z_a, z_b):
-    for i in range(r_a.shape[0]):
+    for i in prange(r_a.shape[0]):
         d = data[indptr[i]]
         z_a[i] = r_a[i] / d
         z_b[i] = r_b[i] / d
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def _pair_update(alpha_a, alpha_b, p_a, p_b, q_a, q_b, x_a, x_b, r_a, r_b):
-    ra = 0.0
-    rb = 0.0
-    for i in range(p_a.shape[0]):
+    for i in prange(p_a.shape[0]):
         x_a[i] += alpha_a * p_a[i]
         x_b[i] += alpha_b * p_b[i]
         r_a[i] -= alpha_a * q_a[i]
         r_b[i] -= alpha_b * q_b[i]
-        ra += r_a[i] * r_a[i]
-        rb += r_b[i] * r_b[i]
-    return math.sqrt(ra), math.sqrt(rb)
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def _pair_direction(beta_a, beta_b, z_a, z_b, p_a, p_b):
-    for i in range(p_a.shape[0]):
+    for i in prange(p_a.shape[0]):
         p_a[i] = z_a[i] + beta_a * p_a[i]
         p_b[i] = z_b[i] + beta_b * p_b[i]
 
@@ -346,7 +383,7 @@ class StiffBlockPairCG:
     by its mass term c_i, is scaled by its diagonal. The stiff block holds the large eigenvalues that make
     the diagonal preconditioner's iteration count grow with λ_μ and with (D/Δx)², so the iteration count
     no longer depends on either. The factorisation is redone at every solve (a few hundred to a few
-    thousand rows). The result does not depend on the thread count: the dot products are serial.
+    thousand rows). The result does not depend on the thread count: dot products are summed in fixed chunks.
     """
 
     def __init__(self, tol: float, max_iter: int, name: str, stiff_threshold: float = 1.0):
@@ -361,6 +398,16 @@ class StiffBlockPairCG:
         self.last_residual = 0.0
         self._work = None
         self._mark = None
+        self._partial = np.zeros((REDUCTION_CHUNKS, 2))
+
+    def checkpoint_state(self) -> dict:
+        """The counters only: the factorisation is redone at every solve."""
+        return {"setups": self.setups, "last_iterations": self.last_iterations, "last_residual": self.last_residual}
+
+    def restore_checkpoint_state(self, state: dict) -> None:
+        self.setups = state["setups"]
+        self.last_iterations = state["last_iterations"]
+        self.last_residual = state["last_residual"]
 
     def _factorise(self, A: sp.csr_matrix):
         n = A.shape[0]
@@ -401,26 +448,25 @@ class StiffBlockPairCG:
             x_b[:] = 0.0
         csr_matvec_pair(data, indices, indptr, x_a, x_b, q_a, q_b)
         _pair_residual(b_a, b_b, q_a, q_b, r_a, r_b)
-        rel_a = float(np.linalg.norm(r_a)) / bn_a
-        rel_b = float(np.linalg.norm(r_b)) / bn_b
+        part = self._partial
+        ra, rb = _pair_dots(r_a, r_a, r_b, r_b, part)
+        rel_a, rel_b = math.sqrt(ra) / bn_a, math.sqrt(rb) / bn_b
         precondition()
         p_a[:] = z_a
         p_b[:] = z_b
-        rz_a = _dot(r_a, z_a)
-        rz_b = _dot(r_b, z_b)
+        rz_a, rz_b = _pair_dots(r_a, z_a, r_b, z_b, part)
         it = 0
         while (rel_a > self.tol or rel_b > self.tol) and it < self.max_iter:
             csr_matvec_pair(data, indices, indptr, p_a, p_b, q_a, q_b)
-            pq_a = _dot(p_a, q_a)
-            pq_b = _dot(p_b, q_b)
+            pq_a, pq_b = _pair_dots(p_a, q_a, p_b, q_b, part)
             # a component already converged is frozen (alpha = 0) rather than iterated on round-off
             alpha_a = rz_a / pq_a if rel_a > self.tol and pq_a > 0.0 else 0.0
             alpha_b = rz_b / pq_b if rel_b > self.tol and pq_b > 0.0 else 0.0
-            ra, rb = _pair_update(alpha_a, alpha_b, p_a, p_b, q_a, q_b, x_a, x_b, r_a, r_b)
-            rel_a, rel_b = ra / bn_a, rb / bn_b
+            _pair_update(alpha_a, alpha_b, p_a, p_b, q_a, q_b, x_a, x_b, r_a, r_b)
+            ra, rb = _pair_dots(r_a, r_a, r_b, r_b, part)
+            rel_a, rel_b = math.sqrt(ra) / bn_a, math.sqrt(rb) / bn_b
             precondition()
-            new_a = _dot(r_a, z_a)
-            new_b = _dot(r_b, z_b)
+            new_a, new_b = _pair_dots(r_a, z_a, r_b, z_b, part)
             beta_a = new_a / rz_a if alpha_a != 0.0 and rz_a > 0.0 else 0.0
             beta_b = new_b / rz_b if alpha_b != 0.0 and rz_b > 0.0 else 0.0
             rz_a, rz_b = new_a, new_b

@@ -1,0 +1,223 @@
+"""The step's fast path for the corrected operators (Eqs. 13–17): the kernel values of every pair inside
+the support are computed once per step, at the positions where all the step's operators are evaluated,
+and reused by each later pass.
+
+The pair passes of ``operators`` spend most of their time evaluating r, W'(r) and the Laplacian factor
+of Eq. (15) (the gathers themselves are a tenth of it), and a Verlet list with a skin holds about a
+fifth more pairs than the support. ``pair_geometry`` keeps, row by row in the slots of the neighbour
+list, only the pairs with 0 < r < 3h, with W'(r)/r and F_ij; it computes ψ and ĉ in the same pass.
+The functions below are the operators of ``operators`` over that cache: same sums in the same order,
+so they agree with the direct forms to round-off (tests/sph/test_pair_cache.py).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .kernels import QUINTIC_SUPPORT, cubic_w, quintic_dwdr, quintic_w
+from .neighbors import minimum_image
+from .operators import DIM, ETA2_FACTOR, _store_inverse, harmonic_mean, wall_extrapolation
+
+
+class PairCache:
+    """Per-pair arrays sized like the neighbour list's index (regrown with it, never inside a step
+    otherwise)."""
+
+    def __init__(self, n: int):
+        self.count = np.zeros(n, np.int64)
+        self.capacity = 0
+        self.neighbour = np.zeros(0, np.int32)
+        self.dwr = np.zeros(0)
+        self.lap = np.zeros(0)
+
+    def ensure(self, capacity: int) -> None:
+        if capacity > self.capacity:
+            self.capacity = capacity
+            self.neighbour = np.zeros(capacity, np.int32)
+            self.dwr = np.zeros(capacity)
+            self.lap = np.zeros(capacity)
+
+    @property
+    def pairs(self) -> int:
+        return int(self.count.sum())
+
+
+@njit(cache=True, inline="always")
+def _displacement(x, y, i, j, len_x, len_y, per_x, per_y):
+    return minimum_image(x[i] - x[j], len_x, per_x), minimum_image(y[i] - y[j], len_y, per_y)
+
+
+@njit(cache=True, parallel=True)
+def pair_geometry(x, y, box, start, index, h, colour, count, neighbour, dwr, lap, psi, colour_smoothed):
+    """Cache the pairs with 0 < r < 3h with W'(r)/r and F_ij = W'(r) r/(r² + η²) (Eq. 15); ψ_i = Σ_j W_ij
+    with the self term and the Shepard-normalised colour ĉ_i (Eq. 6) from the same pass."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    w0 = quintic_w(0.0, h)
+    c0 = cubic_w(0.0, h)
+    r_support = QUINTIC_SUPPORT * h
+    eta2 = ETA2_FACTOR * h * h
+    for i in prange(x.shape[0]):
+        s = w0
+        num = colour[i] * c0
+        den = c0
+        w = start[i]
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            dx, dy = _displacement(x, y, i, j, len_x, len_y, per_x, per_y)
+            r2 = dx * dx + dy * dy
+            r = math.sqrt(r2)
+            s += quintic_w(r, h)
+            wc = cubic_w(r, h)
+            num += colour[j] * wc
+            den += wc
+            if r > 0.0 and r < r_support:
+                dw = quintic_dwdr(r, h)
+                neighbour[w] = j
+                dwr[w] = dw / r
+                lap[w] = dw * r / (r2 + eta2)
+                w += 1
+        count[i] = w - start[i]
+        psi[i] = s
+        colour_smoothed[i] = num / den
+
+
+@njit(cache=True, parallel=True)
+def correction_tensor(x, y, box, start, count, neighbour, dwr, lap, volume, by_moment, a_inv, a_trace, singular):
+    """``operators.correction_tensor`` (Eq. 17) over the cache."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        axx = 0.0
+        axy = 0.0
+        ayy = 0.0
+        moment = 0.0
+        for k in range(start[i], start[i] + count[i]):
+            j = neighbour[k]
+            dx, dy = _displacement(x, y, i, j, len_x, len_y, per_x, per_y)
+            f = -volume[j] * dwr[k]
+            axx += f * dx * dx
+            axy += f * dx * dy
+            ayy += f * dy * dy
+            moment -= volume[j] * lap[k] * (dx * dx + dy * dy)
+        _store_inverse(i, axx, axy, ayy, moment, by_moment, a_inv, a_trace, singular)
+
+
+@njit(cache=True, parallel=True)
+def correction_tensor_and_viscous_force(x, y, box, start, count, neighbour, dwr, lap, volume, by_moment, a_inv,
+                                        a_trace, singular, mu, u, v, wall_axis, wall_plane, beta_max, out_x, out_y):
+    """``operators.correction_tensor_and_viscous_force`` (Eqs. 14, 17) over the cache."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        axx = 0.0
+        axy = 0.0
+        ayy = 0.0
+        moment = 0.0
+        sx = 0.0
+        sy = 0.0
+        own_wall = wall_axis[i] >= 0
+        for k in range(start[i], start[i] + count[i]):
+            j = neighbour[k]
+            dx, dy = _displacement(x, y, i, j, len_x, len_y, per_x, per_y)
+            f = -volume[j] * dwr[k]
+            axx += f * dx * dx
+            axy += f * dx * dy
+            ayy += f * dy * dy
+            moment -= volume[j] * lap[k] * (dx * dx + dy * dy)
+            c = volume[j] * harmonic_mean(mu[i], mu[j]) * lap[k]
+            if not own_wall:
+                c *= wall_extrapolation(x[i], y[i], x[j], y[j], wall_axis[j], wall_plane[j], beta_max)
+            sx += c * (u[i] - u[j])
+            sy += c * (v[i] - v[j])
+        _store_inverse(i, axx, axy, ayy, moment, by_moment, a_inv, a_trace, singular)
+        scale = 2.0 * DIM / a_trace[i]
+        out_x[i] = scale * sx
+        out_y[i] = scale * sy
+
+
+@njit(cache=True, parallel=True)
+def viscous_force(x, y, start, count, neighbour, lap, volume, a_trace, mu, u, v, wall_axis, wall_plane, beta_max,
+                  out_x, out_y):
+    """``operators.viscous_force`` (Eq. 14) over the cache."""
+    for i in prange(x.shape[0]):
+        sx = 0.0
+        sy = 0.0
+        own_wall = wall_axis[i] >= 0
+        for k in range(start[i], start[i] + count[i]):
+            j = neighbour[k]
+            c = volume[j] * harmonic_mean(mu[i], mu[j]) * lap[k]
+            if not own_wall:
+                c *= wall_extrapolation(x[i], y[i], x[j], y[j], wall_axis[j], wall_plane[j], beta_max)
+            sx += c * (u[i] - u[j])
+            sy += c * (v[i] - v[j])
+        scale = 2.0 * DIM / a_trace[i]
+        out_x[i] = scale * sx
+        out_y[i] = scale * sy
+
+
+@njit(cache=True, parallel=True)
+def gradient(x, y, box, start, count, neighbour, dwr, volume, a_inv, f, grad_x, grad_y):
+    """``operators.gradient`` (Eq. 13) over the cache."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        bx = 0.0
+        by = 0.0
+        for k in range(start[i], start[i] + count[i]):
+            j = neighbour[k]
+            dx, dy = _displacement(x, y, i, j, len_x, len_y, per_x, per_y)
+            c = volume[j] * (f[j] - f[i]) * dwr[k]
+            bx += c * dx
+            by += c * dy
+        grad_x[i] = a_inv[i, 0] * bx + a_inv[i, 1] * by
+        grad_y[i] = a_inv[i, 1] * bx + a_inv[i, 2] * by
+
+
+@njit(cache=True, parallel=True)
+def divergence(x, y, box, start, count, neighbour, dwr, volume, a_inv, u, v, div):
+    """``operators.divergence`` (Eq. 13) over the cache."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        bxx = 0.0
+        bxy = 0.0
+        byx = 0.0
+        byy = 0.0
+        for k in range(start[i], start[i] + count[i]):
+            j = neighbour[k]
+            dx, dy = _displacement(x, y, i, j, len_x, len_y, per_x, per_y)
+            c = volume[j] * dwr[k]
+            du = c * (u[j] - u[i])
+            dv = c * (v[j] - v[i])
+            bxx += du * dx
+            bxy += du * dy
+            byx += dv * dx
+            byy += dv * dy
+        div[i] = bxx * a_inv[i, 0] + bxy * a_inv[i, 1] + byx * a_inv[i, 1] + byy * a_inv[i, 2]
+
+
+@njit(cache=True)
+def matrix_row_pointers(count, indptr):
+    """Row pointers of the compact matrix: the diagonal plus one entry per cached pair."""
+    indptr[0] = 0
+    for i in range(count.shape[0]):
+        indptr[i + 1] = indptr[i] + 1 + count[i]
+    return indptr[count.shape[0]]
+
+
+@njit(cache=True, parallel=True)
+def assemble_laplacian_matrix(start, count, neighbour, lap, volume, kappa, indptr, data, indices):
+    """``operators.assemble_laplacian_matrix`` (Eqs. 15–16, symmetric form) over the cache, without the
+    skin's zero entries; ``indptr`` from ``matrix_row_pointers``."""
+    for i in prange(count.shape[0]):
+        row = indptr[i]
+        indices[row] = i
+        diag = 0.0
+        pos = row + 1
+        for k in range(start[i], start[i] + count[i]):
+            j = neighbour[k]
+            kij = -volume[i] * volume[j] * harmonic_mean(kappa[i], kappa[j]) * lap[k]
+            indices[pos] = j
+            data[pos] = -kij
+            diag += kij
+            pos += 1
+        data[row] = diag

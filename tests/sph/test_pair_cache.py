@@ -1,0 +1,84 @@
+"""The step's cached operators agree with the direct ones of ``operators`` (isphcli/sph/pair_cache.py)."""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from isphcli.sph import operators as op
+from isphcli.sph import pair_cache as pc
+
+
+def _close(a, b):
+    scale = max(np.abs(b).max(), 1e-300)
+    return np.abs(a - b).max() <= 1e-12 * scale
+
+
+@pytest.mark.parametrize("periodic", [False, True])
+@pytest.mark.parametrize("by_moment", [False, True])
+def test_cached_operators_match_the_direct_forms(make_lattice, make_neighbours, periodic, by_moment):
+    n = 24
+    dx = 1.0 / n
+    h = 1.2 * dx
+    x, y = make_lattice(n, dx, jitter=0.25, periodic=periodic, seed=4)
+    box, nl = make_neighbours(x, y, h, 1.0, periodic=periodic, skin=0.4)  # a skin, so there is something to drop
+    N = x.size
+    rng = np.random.default_rng(2)
+    colour = (rng.uniform(size=N) < 0.3).astype(float)
+    mu = rng.uniform(1.0, 50.0, N)
+    u, v, f = rng.normal(size=N), rng.normal(size=N), rng.normal(size=N)
+    wall_axis = np.where(rng.uniform(size=N) < 0.1, 1, -1).astype(np.int64)
+    wall_plane = np.zeros(N)
+
+    psi, chat = np.empty(N), np.empty(N)
+    op.number_density_and_colour(x, y, box, nl.start, nl.index, h, colour, psi, chat)
+    cache = pc.PairCache(N)
+    cache.ensure(nl.index.shape[0])
+    psi_c, chat_c = np.empty(N), np.empty(N)
+    pc.pair_geometry(x, y, box, nl.start, nl.index, h, colour, cache.count, cache.neighbour, cache.dwr, cache.lap,
+                     psi_c, chat_c)
+    assert _close(psi_c, psi) and _close(chat_c, chat)
+    assert 0 < cache.pairs < nl.pairs  # the skin's pairs are gone
+    vol = 1.0 / psi
+
+    def direct(fn, *args):
+        return fn(x, y, box, nl.start, nl.index, h, *args)
+
+    a_inv, tr, sing = np.empty((N, 3)), np.empty(N), np.zeros(N, np.bool_)
+    direct(op.correction_tensor, vol, by_moment, a_inv, tr, sing)
+    a_inv_c, tr_c, sing_c = np.empty((N, 3)), np.empty(N), np.zeros(N, np.bool_)
+    C = (nl.start, cache.count, cache.neighbour)
+    pc.correction_tensor(x, y, box, *C, cache.dwr, cache.lap, vol, by_moment, a_inv_c, tr_c, sing_c)
+    assert _close(a_inv_c, a_inv) and _close(tr_c, tr) and np.array_equal(sing_c, sing)
+
+    vx, vy = np.empty(N), np.empty(N)
+    direct(op.viscous_force, vol, tr, mu, u, v, wall_axis, wall_plane, 8.0, vx, vy)
+    vx_c, vy_c = np.empty(N), np.empty(N)
+    pc.viscous_force(x, y, *C, cache.lap, vol, tr, mu, u, v, wall_axis, wall_plane, 8.0, vx_c, vy_c)
+    assert _close(vx_c, vx) and _close(vy_c, vy)
+    pc.correction_tensor_and_viscous_force(x, y, box, *C, cache.dwr, cache.lap, vol, by_moment, a_inv_c, tr_c,
+                                           sing_c, mu, u, v, wall_axis, wall_plane, 8.0, vx_c, vy_c)
+    assert _close(vx_c, vx) and _close(vy_c, vy) and _close(a_inv_c, a_inv)
+
+    gx, gy, gx_c, gy_c = (np.empty(N) for _ in range(4))
+    direct(op.gradient, vol, a_inv, f, gx, gy)
+    pc.gradient(x, y, box, *C, cache.dwr, vol, a_inv, f, gx_c, gy_c)
+    assert _close(gx_c, gx) and _close(gy_c, gy)
+
+    div, div_c = np.empty(N), np.empty(N)
+    direct(op.divergence, vol, a_inv, u, v, div)
+    pc.divergence(x, y, box, *C, cache.dwr, vol, a_inv, u, v, div_c)
+    assert _close(div_c, div)
+
+    nnz = nl.pairs + N
+    data, indices, indptr = np.empty(nnz), np.empty(nnz, np.int32), np.empty(N + 1, np.int32)
+    direct(op.assemble_laplacian_matrix, vol, mu, data, indices, indptr)
+    G = sp.csr_matrix((data, indices, indptr), shape=(N, N))
+    indptr_c = np.empty(N + 1, np.int32)
+    nnz_c = pc.matrix_row_pointers(cache.count, indptr_c)
+    assert nnz_c == cache.pairs + N
+    data_c, indices_c = np.empty(nnz_c), np.empty(nnz_c, np.int32)
+    pc.assemble_laplacian_matrix(nl.start, cache.count, cache.neighbour, cache.lap, vol, mu, indptr_c, data_c,
+                                 indices_c)
+    G_c = sp.csr_matrix((data_c, indices_c, indptr_c), shape=(N, N))
+    assert abs(G_c - G).max() <= 1e-12 * abs(G).max()
+    assert np.all(data_c[indptr_c[:-1]] == G_c.diagonal())  # the diagonal stays first in each row
