@@ -24,7 +24,7 @@ def main(argv=None) -> int:
     ap.add_argument("--resolutions", type=float, nargs="+", default=[8, 12, 18, 24, 36])
     ap.add_argument("--steps", type=int, default=20)
     ap.add_argument("--viscous", default="implicit", choices=["explicit", "implicit"])
-    ap.add_argument("--viscous-preconditioner", default="diagonal", choices=["diagonal", "amg"])
+    ap.add_argument("--viscous-preconditioner", default="stiff_block", choices=["stiff_block", "diagonal", "amg"])
     ap.add_argument("--warm-steps", type=int, default=3, help="untimed steps first (compile, moving disc)")
     args = ap.parse_args(argv)
 
