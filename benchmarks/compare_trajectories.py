@@ -1,7 +1,7 @@
 """Body trajectories of two runs compared sample by sample (the explicit-against-implicit check of the
 implicit-viscosity validation, or any pair of runs of one case).
 
-    python benchmarks/compare_trajectories.py REFERENCE.nc OTHER.nc [--body disc] [--sample-time 30] [--csv F]
+    python benchmarks/compare_trajectories.py REFERENCE.nc OTHER.nc [--body disc] [--sample-time 30] [--csv F] [--label NAME]
 
 The other run is interpolated linearly onto the reference's sample times inside both runs. Prints, for
 the centre height and the vertical velocity: the values at the sample time and their relative difference,
@@ -43,6 +43,7 @@ def main(argv=None) -> int:
     ap.add_argument("--body", default="disc")
     ap.add_argument("--sample-time", type=float, default=30.0)
     ap.add_argument("--csv", default=None, help="append one row to this CSV file")
+    ap.add_argument("--label", default=None, help="name of the row (default: the two file names)")
     args = ap.parse_args(argv)
     t0, y0, v0, d, info0 = _series(args.reference, args.body)
     t1, y1, v1, _, info1 = _series(args.other, args.body)
@@ -54,7 +55,7 @@ def main(argv=None) -> int:
     fallen = np.abs(y_ref - y_ref[0])
     moving = fallen > 0.5 * d  # relative-to-distance figures once the body has fallen half a diameter
     row = {
-        "reference": args.reference, "other": args.other, "t": float(t[-1]),
+        "comparison": args.label or f"{args.reference} vs {args.other}", "t": float(t[-1]),
         "y_ref": float(y_ref[-1]), "y_other": float(y_oth[-1]),
         "rel_diff_y": float((y_oth[-1] - y_ref[-1]) / abs(y_ref[-1])),
         "v_ref": float(v_ref[-1]), "v_other": float(v_oth[-1]),

@@ -296,16 +296,34 @@ def csr_matvec_pair(data, indices, indptr, xa, xb, out_a, out_b):
 
 
 @njit(cache=True)
-def stiff_rows(data, indptr, threshold, mark):
-    """Rows whose off-diagonal magnitude exceeds ``threshold`` times the diagonal excess over it, i.e.
-    rows where the coupling, not the diagonal, dominates; returns their count."""
-    count = 0
-    for i in range(indptr.shape[0] - 1):
+def stiff_rows(data, indptr, relative, ratio, mark):
+    """Mark the rows dominated by their coupling far more than the typical row: the ratio of a row's
+    off-diagonal magnitude to its diagonal excess over it exceeds both 1 and ``relative`` times the
+    geometric mean of that ratio over all rows. The typical (fluid) row's ratio grows as Δt/(Re h²), so
+    an absolute threshold would take in the whole fluid at fine resolution; the solid's rows stand out
+    by about λ_μ whatever the resolution. Returns the count."""
+    n = indptr.shape[0] - 1
+    log_sum = 0.0
+    counted = 0
+    for i in range(n):
         off = 0.0
         for k in range(indptr[i] + 1, indptr[i + 1]):
             off += abs(data[k])
         excess = data[indptr[i]] - off
-        mark[i] = off > threshold * max(excess, 0.0)
+        if off > 0.0 and excess > 0.0:
+            ratio[i] = off / excess
+            log_sum += math.log(ratio[i])
+            counted += 1
+        elif off > 0.0:
+            ratio[i] = np.inf
+        else:
+            ratio[i] = 0.0
+    threshold = 1.0
+    if counted > 0:
+        threshold = max(1.0, relative * math.exp(log_sum / counted))
+    count = 0
+    for i in range(n):
+        mark[i] = ratio[i] > threshold
         if mark[i]:
             count += 1
     return count
@@ -377,20 +395,20 @@ class StiffBlockPairCG:
     velocity components of the implicit viscous predictor), both advanced with one pass over the matrix
     per iteration.
 
-    Preconditioner: block Jacobi with two blocks. Rows dominated by their couplings (in the viscous
-    system: the solid's particles and, with WAM, the fluid band beside them, where μ is λ_μ times the
-    fluid's) form a small stiff block that is factorised exactly (sparse LU); every other row, dominated
-    by its mass term c_i, is scaled by its diagonal. The stiff block holds the large eigenvalues that make
+    Preconditioner: block Jacobi with two blocks. Rows far more dominated by their couplings than the
+    typical row (in the viscous system: the solid's particles and, with WAM, the fluid band beside them,
+    where μ is λ_μ times the fluid's; see ``stiff_rows``) form a small stiff block that is factorised
+    exactly (sparse LU); every other row is scaled by its diagonal. The stiff block holds the large eigenvalues that make
     the diagonal preconditioner's iteration count grow with λ_μ and with (D/Δx)², so the iteration count
     no longer depends on either. The factorisation is redone at every solve (a few hundred to a few
     thousand rows). The result does not depend on the thread count: dot products are summed in fixed chunks.
     """
 
-    def __init__(self, tol: float, max_iter: int, name: str, stiff_threshold: float = 1.0):
+    def __init__(self, tol: float, max_iter: int, name: str, stiff_relative: float = 4.0):
         self.tol = tol
         self.max_iter = max_iter
         self.name = name
-        self.stiff_threshold = stiff_threshold
+        self.stiff_relative = stiff_relative
         self.method = "stiff_block_cg"
         self.setups = 0
         self.stiff_count = 0
@@ -398,6 +416,7 @@ class StiffBlockPairCG:
         self.last_residual = 0.0
         self._work = None
         self._mark = None
+        self._ratio = None
         self._partial = np.zeros((REDUCTION_CHUNKS, 2))
 
     def checkpoint_state(self) -> dict:
@@ -413,7 +432,8 @@ class StiffBlockPairCG:
         n = A.shape[0]
         if self._mark is None or self._mark.shape[0] != n:
             self._mark = np.zeros(n, np.bool_)
-        self.stiff_count = stiff_rows(A.data, A.indptr, self.stiff_threshold, self._mark)
+            self._ratio = np.zeros(n)
+        self.stiff_count = stiff_rows(A.data, A.indptr, self.stiff_relative, self._ratio, self._mark)
         if self.stiff_count == 0:
             return None, None
         rows = np.flatnonzero(self._mark)

@@ -79,3 +79,15 @@ def test_stiff_block_pair_cg_keeps_a_zero_component_at_zero_and_reports_non_conv
     assert np.all(x_b == 0.0)
     with pytest.raises(SolverDidNotConverge, match="relative residual"):
         StiffBlockPairCG(1e-14, 1, "test").solve(A, b, b, np.zeros_like(b), np.zeros_like(b))
+
+
+@pytest.mark.parametrize("mass", [10.0, 1.0, 0.1])
+def test_stiff_block_is_the_high_viscosity_region_whatever_the_fluid_rows_ratio(mass):
+    """A smaller mass term (a larger Δt/h², as at fine resolution) makes every row more coupling-dominated;
+    the stiff block must stay the high-viscosity square, not grow into the whole matrix."""
+    A, inside = _viscous_like_matrix(40, 1e3, mass=mass)
+    b = np.random.default_rng(5).standard_normal(A.shape[0])
+    block = StiffBlockPairCG(1e-8, 5000, "test")
+    its, _ = block.solve(A, b, b.copy(), np.zeros_like(b), np.zeros_like(b))
+    assert inside.sum() <= block.stiff_count <= 1.5 * inside.sum()
+    assert its < 80
