@@ -84,6 +84,13 @@ def pair_geometry(x, y, box, start, index, h, colour, count, neighbour, dwr, lap
         colour_smoothed[i] = num / den
 
 
+@njit(cache=True, inline="always")
+def _tensor_terms(volume_j, dwr_k, lap_k, dx, dy):
+    """One pair's contributions to a_i (Eq. 17) and to the second moment of ``_store_inverse``."""
+    f = -volume_j * dwr_k
+    return f * dx * dx, f * dx * dy, f * dy * dy, -volume_j * lap_k * (dx * dx + dy * dy)
+
+
 @njit(cache=True, parallel=True)
 def correction_tensor(x, y, box, start, count, neighbour, dwr, lap, volume, by_moment, a_inv, a_trace, singular):
     """``operators.correction_tensor`` (Eq. 17) over the cache."""
@@ -96,11 +103,11 @@ def correction_tensor(x, y, box, start, count, neighbour, dwr, lap, volume, by_m
         for k in range(start[i], start[i] + count[i]):
             j = neighbour[k]
             dx, dy = _displacement(x, y, i, j, len_x, len_y, per_x, per_y)
-            f = -volume[j] * dwr[k]
-            axx += f * dx * dx
-            axy += f * dx * dy
-            ayy += f * dy * dy
-            moment -= volume[j] * lap[k] * (dx * dx + dy * dy)
+            txx, txy, tyy, tm = _tensor_terms(volume[j], dwr[k], lap[k], dx, dy)
+            axx += txx
+            axy += txy
+            ayy += tyy
+            moment += tm
         _store_inverse(i, axx, axy, ayy, moment, by_moment, a_inv, a_trace, singular)
 
 
@@ -120,11 +127,11 @@ def correction_tensor_and_viscous_force(x, y, box, start, count, neighbour, dwr,
         for k in range(start[i], start[i] + count[i]):
             j = neighbour[k]
             dx, dy = _displacement(x, y, i, j, len_x, len_y, per_x, per_y)
-            f = -volume[j] * dwr[k]
-            axx += f * dx * dx
-            axy += f * dx * dy
-            ayy += f * dy * dy
-            moment -= volume[j] * lap[k] * (dx * dx + dy * dy)
+            txx, txy, tyy, tm = _tensor_terms(volume[j], dwr[k], lap[k], dx, dy)
+            axx += txx
+            axy += txy
+            ayy += tyy
+            moment += tm
             c = volume[j] * harmonic_mean(mu[i], mu[j]) * lap[k]
             if not own_wall:
                 c *= wall_extrapolation(x[i], y[i], x[j], y[j], wall_axis[j], wall_plane[j], beta_max)
