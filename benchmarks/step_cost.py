@@ -4,7 +4,8 @@ the viscosity field non-uniform), for each pressure solver.
     python benchmarks/step_cost.py [--steps 200] [--jacobi-steps 10] [--resolution 18] [--json]
 
 Prints particles, steps, wall time per step, particle-steps per second, pair interactions per second of
-the heaviest neighbour pass, the share of each phase, numba compile time and peak memory per particle.
+the two heaviest neighbour passes (the pair-geometry pass and the cached viscous sum), the share of each
+phase, numba compile time and peak memory per particle.
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
 
     from isphcli.cases.builders import build
     from isphcli.config.models import CaseConfig
-    from isphcli.sph import operators as op
+    from isphcli.sph import pair_cache as pc
     from isphcli.step import StepSolver
 
     if threads:
@@ -58,18 +59,31 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
     per_step = wall / steps
     compile_s = max(0.0, first - per_step)
 
-    # heaviest neighbour pass: the viscous sum (two components, harmonic pair means, wall extrapolation)
+    # the two heaviest neighbour passes of the step: the pair-geometry pass (kernel gradient and Laplacian
+    # factor of every listed pair, Eq. 15) and the viscous sum over the cached pairs (Eq. 14)
     P = solver.p
+    C = solver.pairs
     s, ix = solver.nl.start, solver.nl.index
-    args = (P.x, P.y, solver.box, s, ix, solver.h, solver.vol, solver.a_tr, solver.mu, P.u, P.v,
-            solver.wall_axis, solver.wall_plane, solver.beta_max, solver.visc_x, solver.visc_y)
-    op.viscous_force(*args)
-    reps = 20
-    t1 = time.perf_counter()
-    for _ in range(reps):
-        op.viscous_force(*args)
-    pass_s = (time.perf_counter() - t1) / reps
-    pairs = solver.nl.pairs
+
+    def geometry_pass():
+        pc.pair_geometry(P.x, P.y, solver.box, s, ix, solver.h, solver.colour, C.count, C.neighbour, C.dwr,
+                         C.lap, solver.psi, solver.chat)
+
+    def viscous_pass():
+        pc.viscous_force(P.x, P.y, s, C.count, C.neighbour, C.lap, solver.vol, solver.a_tr, solver.mu, P.u, P.v,
+                         solver.wall_axis, solver.wall_plane, solver.beta_max, solver.visc_x, solver.visc_y)
+
+    def seconds_per_call(fn, reps=20):
+        fn()
+        t1 = time.perf_counter()
+        for _ in range(reps):
+            fn()
+        return (time.perf_counter() - t1) / reps
+
+    geometry_s = seconds_per_call(geometry_pass)
+    viscous_s = seconds_per_call(viscous_pass)
+    listed_pairs = solver.nl.pairs
+    support_pairs = C.pairs
 
     totals = dict(solver.timer.totals)
     total = sum(totals.values())
@@ -78,12 +92,14 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
         "viscous": viscous,
         "threads": numba.get_num_threads(),
         "particles": n,
-        "pairs": pairs,
+        "pairs": listed_pairs,
+        "support_pairs": support_pairs,
         "steps": steps,
         "wall_time_s": wall,
         "ms_per_step": 1e3 * per_step,
         "particle_steps_per_s": n / per_step,
-        "pair_interactions_per_s": pairs / pass_s,
+        "pair_interactions_per_s": support_pairs / viscous_s,
+        "geometry_pairs_per_s": listed_pairs / geometry_s,
         "pressure_iterations_mean": float(np.mean(iterations)),
         "pressure_preconditioner_setups": solver.pressure_solver.setups,
         "neighbour_builds": solver.nl.builds,
@@ -113,12 +129,14 @@ def main(argv=None) -> int:
             continue
         print(f"pressure solver {r['solver']} (viscous {r['viscous']}, {r['threads']} threads)")
         print(f"  particles                {r['particles']:>12,d}")
-        print(f"  neighbour pairs          {r['pairs']:>12,d}")
+        print(f"  neighbour pairs          {r['pairs']:>12,d}  (listed, skin included)")
+        print(f"  pairs in support         {r['support_pairs']:>12,d}  (cached)")
         print(f"  steps                    {r['steps']:>12d}")
         print(f"  wall time                {r['wall_time_s']:>12.2f} s")
         print(f"  per step                 {r['ms_per_step']:>12.1f} ms")
         print(f"  particle-steps / s       {r['particle_steps_per_s']:>12.3e}")
-        print(f"  pair interactions / s    {r['pair_interactions_per_s']:>12.3e}  (viscous pass)")
+        print(f"  pair interactions / s    {r['pair_interactions_per_s']:>12.3e}  (cached viscous pass)")
+        print(f"  pair geometry / s        {r['geometry_pairs_per_s']:>12.3e}  (listed pairs, kernel evaluated)")
         print(f"  pressure iterations      {r['pressure_iterations_mean']:>12.1f}  (mean per step)")
         print(f"  AMG set-ups              {r['pressure_preconditioner_setups']:>12d}")
         print(f"  neighbour builds         {r['neighbour_builds']:>12d}")

@@ -505,15 +505,10 @@ class StepSolver:
         self.us[:] = P.u
         self.vs[:] = P.v
         try:
-            if isinstance(self.viscous_solver, StiffBlockPairCG):
-                iu = self.viscous_solver.solve(G, self.rhs_u, self.rhs_v, self.us, self.vs)[0]
-                iv = 0
-            else:
-                iu, _ = self.viscous_solver.solve(G, self.rhs_u, self.us)
-                iv, _ = self.viscous_solver.solve(G, self.rhs_v, self.vs)
+            iterations, _ = self.viscous_solver.solve_pair(G, self.rhs_u, self.rhs_v, self.us, self.vs)
         except SolverDidNotConverge as exc:
             raise SimulationUnstable(str(exc)) from None
-        self.viscous_iterations = iu + iv
+        self.viscous_iterations = iterations
         if self.held.any():
             # the force diagnostic of a held body needs its unconstrained predictor
             C = self.pairs

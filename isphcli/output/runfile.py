@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import datetime as _dt
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +17,7 @@ from .. import __version__
 from ..config.loading import config_hash, resolved_yaml
 from ..config.models import CaseConfig
 from ..record import RunRecord
+from .atomic import atomic_path
 
 # What a reader may rely on (CONTRACT.md); read_run_file checks these.
 REQUIRED_VARIABLES = (
@@ -165,21 +165,9 @@ def write_run_file(record: RunRecord, config: CaseConfig, path: str | os.PathLik
     """
     path = Path(path)
     ds = build_dataset(record, config)
-    fd, tmp_name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".nc.tmp")
-    os.close(fd)
-    tmp = Path(tmp_name)
-    try:
+    with atomic_path(path, suffix=".nc.tmp") as tmp:
         ds.to_netcdf(tmp, mode="w", format="NETCDF4", engine="netcdf4",
                      encoding=_encoding(ds, config.output.compression))
-        with open(tmp, "rb+") as f:
-            os.fsync(f.fileno())  # on disk before the rename makes it visible
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the file the usual permissions
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
     return path
 
 

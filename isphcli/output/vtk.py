@@ -9,20 +9,16 @@ its time, for ParaView. Every file is written under a temporary name and renamed
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from .atomic import atomic_path, write_text_atomic
+
 
 class ExportError(Exception):
     pass
-
-
-def _replace_into(tmp: Path, path: Path) -> None:
-    os.chmod(tmp, 0o644)
-    os.replace(tmp, path)
 
 
 def export_vtk(run_path: str | os.PathLike, out_dir: str | os.PathLike) -> tuple[Path, list[Path]]:
@@ -55,14 +51,8 @@ def export_vtk(run_path: str | os.PathLike, out_dir: str | os.PathLike) -> tuple
                 "velocity": velocity, "pressure": np.asarray(ds["particle_p"].values[k], float),
                 "phase": phase, "body": body})
             path = out_dir / f"{stem}_{k:04d}.vtu"
-            fd, tmp = tempfile.mkstemp(dir=out_dir, prefix=f".{path.stem}.", suffix=".vtu")
-            os.close(fd)
-            try:
+            with atomic_path(path, suffix=".vtu") as tmp:
                 meshio.write(tmp, mesh, file_format="vtu")
-                _replace_into(Path(tmp), path)
-            except BaseException:
-                Path(tmp).unlink(missing_ok=True)
-                raise
             written.append(path)
     finally:
         ds.close()
@@ -73,10 +63,7 @@ def export_vtk(run_path: str | os.PathLike, out_dir: str | os.PathLike) -> tuple
         lines.append(f'    <DataSet timestep="{t:.10g}" group="" part="0" file={quoteattr(path.name)}/>')
     lines += ["  </Collection>", "</VTKFile>", ""]
     pvd = out_dir / f"{stem}.pvd"
-    fd, tmp = tempfile.mkstemp(dir=out_dir, prefix=f".{pvd.stem}.", suffix=".pvd")
-    with os.fdopen(fd, "w", encoding="utf-8") as f:
-        f.write("\n".join(lines))
-    _replace_into(Path(tmp), pvd)
+    write_text_atomic(pvd, "\n".join(lines))
     return pvd, written
 
 

@@ -237,6 +237,14 @@ class SymmetricSolver:
             )
         return its, rel
 
+    def solve_pair(self, A: sp.csr_matrix, b_a: np.ndarray, b_b: np.ndarray, x_a: np.ndarray,
+                   x_b: np.ndarray) -> tuple[int, float]:
+        """Two right-hand sides of one matrix, one after the other; returns (iterations of both together,
+        worse relative residual)."""
+        its_a, rel_a = self.solve(A, b_a, x_a)
+        its_b, rel_b = self.solve(A, b_b, x_b)
+        return its_a + its_b, max(rel_a, rel_b)
+
     def _solve_jacobi(self, A, b, x, bnorm):
         n = b.shape[0]
         if self._tmp is None or self._tmp.shape[0] != n:
@@ -441,7 +449,7 @@ class StiffBlockPairCG:
         self.setups += 1
         return rows, spla.splu(block)
 
-    def solve(self, A: sp.csr_matrix, b_a: np.ndarray, b_b: np.ndarray, x_a: np.ndarray, x_b: np.ndarray):
+    def solve_pair(self, A: sp.csr_matrix, b_a: np.ndarray, b_b: np.ndarray, x_a: np.ndarray, x_b: np.ndarray):
         """Overwrites x_a, x_b (warm starts) with the solutions; returns (iterations, worse relative residual)."""
         n = A.shape[0]
         norms = (float(np.linalg.norm(b_a)), float(np.linalg.norm(b_b)))

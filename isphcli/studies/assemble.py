@@ -23,13 +23,13 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import yaml
 
 from .. import __version__
+from ..output.atomic import atomic_path
 
 STUDY_FILE = "study.nc"
 BODY_SERIES = ("body_x", "body_y", "body_u", "body_v", "body_omega", "body_theta")
@@ -179,19 +179,10 @@ def build_study_dataset(runs: list[tuple[str, "object"]], *, varied_keys: list[s
 
 def write_dataset_atomic(ds, path: Path) -> Path:
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".nc.tmp")
-    os.close(fd)
-    try:
-        encoding = {name: {"zlib": True, "complevel": 4} for name, v in ds.data_vars.items()
-                    if v.dtype.kind == "f" and v.size}
+    encoding = {name: {"zlib": True, "complevel": 4} for name, v in ds.data_vars.items()
+                if v.dtype.kind == "f" and v.size}
+    with atomic_path(path, suffix=".nc.tmp") as tmp:
         ds.to_netcdf(tmp, mode="w", format="NETCDF4", engine="netcdf4", encoding=encoding)
-        with open(tmp, "rb+") as f:
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
     return path
 
 

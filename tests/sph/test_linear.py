@@ -44,7 +44,7 @@ def test_stiff_block_pair_cg_matches_a_direct_solve(stiffness):
     b_a, b_b = rng.standard_normal(A.shape[0]), rng.standard_normal(A.shape[0])
     solver = StiffBlockPairCG(tol=1e-10, max_iter=500, name="test")
     x_a, x_b = np.zeros_like(b_a), np.zeros_like(b_b)
-    its, rel = solver.solve(A, b_a, b_b, x_a, x_b)
+    its, rel = solver.solve_pair(A, b_a, b_b, x_a, x_b)
     exact_a, exact_b = spla.spsolve(A.tocsc(), b_a), spla.spsolve(A.tocsc(), b_b)
     assert rel <= 1e-10
     for x, e in ((x_a, exact_a), (x_b, exact_b)):
@@ -61,7 +61,7 @@ def test_stiff_block_iterations_do_not_grow_with_the_contrast():
         A, inside = _viscous_like_matrix(40, stiffness)
         b = rng.standard_normal(A.shape[0])
         block = StiffBlockPairCG(tol=1e-8, max_iter=5000, name="test")
-        its, _ = block.solve(A, b, b.copy(), np.zeros_like(b), np.zeros_like(b))
+        its, _ = block.solve_pair(A, b, b.copy(), np.zeros_like(b), np.zeros_like(b))
         counts_block.append(its)
         # the stiff block is the high-viscosity square and its one-row rim, not the whole matrix
         assert inside.sum() <= block.stiff_count <= 1.5 * inside.sum()
@@ -75,10 +75,10 @@ def test_stiff_block_pair_cg_keeps_a_zero_component_at_zero_and_reports_non_conv
     A, _ = _viscous_like_matrix(20, 50.0)
     b = np.random.default_rng(1).standard_normal(A.shape[0])
     x_a, x_b = np.zeros_like(b), np.full_like(b, 3.0)
-    StiffBlockPairCG(1e-10, 500, "test").solve(A, b, np.zeros_like(b), x_a, x_b)
+    StiffBlockPairCG(1e-10, 500, "test").solve_pair(A, b, np.zeros_like(b), x_a, x_b)
     assert np.all(x_b == 0.0)
     with pytest.raises(SolverDidNotConverge, match="relative residual"):
-        StiffBlockPairCG(1e-14, 1, "test").solve(A, b, b, np.zeros_like(b), np.zeros_like(b))
+        StiffBlockPairCG(1e-14, 1, "test").solve_pair(A, b, b, np.zeros_like(b), np.zeros_like(b))
 
 
 @pytest.mark.parametrize("mass", [10.0, 1.0, 0.1])
@@ -88,6 +88,19 @@ def test_stiff_block_is_the_high_viscosity_region_whatever_the_fluid_rows_ratio(
     A, inside = _viscous_like_matrix(40, 1e3, mass=mass)
     b = np.random.default_rng(5).standard_normal(A.shape[0])
     block = StiffBlockPairCG(1e-8, 5000, "test")
-    its, _ = block.solve(A, b, b.copy(), np.zeros_like(b), np.zeros_like(b))
+    its, _ = block.solve_pair(A, b, b.copy(), np.zeros_like(b), np.zeros_like(b))
     assert inside.sum() <= block.stiff_count <= 1.5 * inside.sum()
     assert its < 80
+
+
+@pytest.mark.parametrize("method", ["cg", "diagonal_cg"])
+def test_symmetric_solver_pair_is_two_single_solves(method):
+    A, _ = _viscous_like_matrix(20, 100.0)
+    rng = np.random.default_rng(3)
+    b_a, b_b = rng.standard_normal(A.shape[0]), rng.standard_normal(A.shape[0])
+    x_a, x_b = np.zeros_like(b_a), np.zeros_like(b_b)
+    its, rel = SymmetricSolver(method, 1e-10, 5000, False, "test").solve_pair(A, b_a, b_b, x_a, x_b)
+    assert rel <= 1e-10 and its > 0
+    exact_a, exact_b = spla.spsolve(A.tocsc(), b_a), spla.spsolve(A.tocsc(), b_b)
+    assert np.max(abs(x_a - exact_a)) <= 1e-8 * np.max(abs(exact_a))
+    assert np.max(abs(x_b - exact_b)) <= 1e-8 * np.max(abs(exact_b))
