@@ -87,11 +87,12 @@ def _effective_gravity(material_density, gx, gy, rho_fluid, reduce_x, reduce_y, 
 
 
 @njit(cache=True, parallel=True)
-def _viscous_system(data, indptr, indices, dirichlet, rho, volume, a_trace, reynolds, dt, u, v,
+def _viscous_system(data, indptr, indices, dirichlet, rho, volume, a_trace, reynolds, dt, theta, u, v,
                     gx_eff, gy_eff, extra_x, extra_y, known_u, known_v, x, y, wall_axis, wall_plane, beta_max,
                     rhs_u, rhs_v):
-    """Turn the μ graph Laplacian G_μ into the backward-Euler system of Eq. (21) scaled by c_i = ρ_i Re V_i tr a_i/(2d Δt):
-    (c_i + G_μ) u* = c_i (uⁿ + Δt g) with the Dirichlet particles (walls, held bodies) moved to the right side."""
+    """Turn the μ graph Laplacian G_μ into the θ-method form of Eq. (21) scaled by c_i = ρ_i Re V_i tr a_i/(2d Δt):
+    (c_i + θ G_μ) u* = c_i (uⁿ + Δt g) − (1 − θ) G_μ uⁿ (θ = 1 backward Euler, ½ Crank–Nicolson), the Dirichlet
+    particles (walls, held bodies) moved to the right side with their full weight."""
     n = rho.shape[0]
     for i in prange(n):
         r0 = indptr[i]
@@ -105,15 +106,25 @@ def _viscous_system(data, indptr, indices, dirichlet, rho, volume, a_trace, reyn
         c = rho[i] * reynolds * volume[i] * a_trace[i] / (2.0 * op.DIM * dt)
         bu = c * (u[i] + dt * (gx_eff[i] + extra_x[i] / (reynolds * rho[i])))
         bv = c * (v[i] + dt * (gy_eff[i] + extra_y[i] / (reynolds * rho[i])))
+        diagonal = data[r0]
+        gu = 0.0
+        gv = 0.0
         for k in range(r0 + 1, indptr[i + 1]):
             j = indices[k]
             if dirichlet[j]:
                 beta = op.wall_extrapolation(x[i], y[i], x[j], y[j], wall_axis[j], wall_plane[j], beta_max)
                 bu -= beta * data[k] * known_u[j]
                 bv -= beta * data[k] * known_v[j]
-                data[r0] -= (beta - 1.0) * data[k]
+                diagonal -= (beta - 1.0) * data[k]
                 data[k] = 0.0
-        data[r0] += c
+            else:
+                gu += data[k] * u[j]
+                gv += data[k] * v[j]
+                data[k] *= theta
+        if theta != 1.0:
+            bu -= (1.0 - theta) * (gu + diagonal * u[i])
+            bv -= (1.0 - theta) * (gv + diagonal * v[i])
+        data[r0] = c + theta * diagonal
         rhs_u[i] = bu
         rhs_v[i] = bv
 
@@ -216,6 +227,7 @@ class StepSolver:
         self.dx = num.dx
         self.support = QUINTIC_SUPPORT * self.h
         self.reynolds = phys.reynolds
+        self.viscous_theta = float(num.viscous_theta)
         self.gx, self.gy = map(float, phys.gravity)
         self.g_norm = math.hypot(self.gx, self.gy)
         self.reduced_gravity = phys.gravity_form is GravityForm.reduced
@@ -493,15 +505,16 @@ class StepSolver:
         T.stop()
 
     def _implicit_predictor(self, px, py, dt):
-        """Backward Euler in the viscous term: (I − Δt/(Re ρ) L_μ) u* = uⁿ + Δt g (Eq. 21, implicit)."""
+        """θ-method in the viscous term: (I − θ Δt/(Re ρ) L_μ) u* = (I + (1 − θ) Δt/(Re ρ) L_μ) uⁿ + Δt g
+        (Eq. 21, implicit; θ = 1 backward Euler)."""
         P = self.p
         G = self._build_matrix(self.mu)
         if not self.transpose_term:
             self.extra_x[:] = 0.0
             self.extra_y[:] = 0.0
         _viscous_system(G.data, G.indptr, G.indices, self.dirichlet, self.rho, self.vol, self.a_tr, self.reynolds,
-                        dt, P.u, P.v, self.gx_eff, self.gy_eff, self.extra_x, self.extra_y, P.u, P.v,
-                        px, py, self.wall_axis, self.wall_plane, self.beta_max, self.rhs_u, self.rhs_v)
+                        dt, self.viscous_theta, P.u, P.v, self.gx_eff, self.gy_eff, self.extra_x, self.extra_y,
+                        P.u, P.v, px, py, self.wall_axis, self.wall_plane, self.beta_max, self.rhs_u, self.rhs_v)
         self.us[:] = P.u
         self.vs[:] = P.v
         try:

@@ -178,6 +178,12 @@ class Numerics(_Strict):
         "of the rows dominated by their viscous coupling, the solid and its band, and the diagonal elsewhere; "
         "both components in one pass), the diagonal alone, or smoothed-aggregation AMG",
     )
+    viscous_theta: float = _field(
+        1.0,
+        "implicitness θ of the implicit viscous predictor: 1 backward Euler (first order in Δt, damps every "
+        "mode), 0.5 Crank–Nicolson (second order in Δt; stiff modes are not damped)",
+        ge=0.5, le=1.0,
+    )
     viscous_tolerance: float = _field(1e-8, "relative residual of the implicit viscous solve", gt=0, lt=1)
     viscous_max_iterations: int = _field(2000, "iteration cap of the implicit viscous solve", ge=1)
     shifting: float = _field(0.04, "particle shifting coefficient ε (Eq. 20); 0 disables shifting", ge=0, le=0.5)

@@ -166,33 +166,40 @@ class SymmetricSolver:
         self._hierarchy = None
         self._iterations_after_setup = None
         self.setups = 0
+        self.full_matrix_fallbacks = 0
         self.last_iterations = 0
         self.last_residual = 0.0
         self._tmp = None
+        self._start = None
         self._resid = None
         self._work = None
 
     def checkpoint_state(self) -> dict:
         """What a restarted run needs to continue bit for bit: the kept AMG hierarchy and its counters."""
         return {"hierarchy": self._hierarchy, "iterations_after_setup": self._iterations_after_setup,
-                "setups": self.setups, "last_iterations": self.last_iterations, "last_residual": self.last_residual}
+                "setups": self.setups, "full_matrix_fallbacks": self.full_matrix_fallbacks,
+                "last_iterations": self.last_iterations, "last_residual": self.last_residual}
 
     def restore_checkpoint_state(self, state: dict) -> None:
         self._hierarchy = state["hierarchy"]
         self._iterations_after_setup = state["iterations_after_setup"]
         self.setups = state["setups"]
+        self.full_matrix_fallbacks = state.get("full_matrix_fallbacks", 0)
         self.last_iterations = state["last_iterations"]
         self.last_residual = state["last_residual"]
 
-    def _preconditioner(self, A: sp.csr_matrix, force: bool):
+    def _preconditioner(self, A: sp.csr_matrix, force: bool, filtered: bool = True):
         import pyamg
 
         if self._hierarchy is None or force or self._hierarchy.levels[0].A.shape != A.shape:
-            # The hierarchy is built on a sparser copy of A (a quarter of its entries for the SPH
-            # Laplacian at h = Δx): each V-cycle then costs a few matrix-vector products of A, and the
-            # conjugate gradients on A itself keep the full accuracy.
-            fd, fi, fp = filtered_matrix(A.data, A.indices, A.indptr, self.filter_theta)
-            F = sp.csr_matrix((fd, fi, fp), shape=A.shape)
+            if filtered and self.filter_theta > 0.0:
+                # The hierarchy is built on a sparser copy of A (a quarter of its entries for the SPH
+                # Laplacian at h = Δx): each V-cycle then costs a few matrix-vector products of A, and the
+                # conjugate gradients on A itself keep the full accuracy.
+                fd, fi, fp = filtered_matrix(A.data, A.indices, A.indptr, self.filter_theta)
+                F = sp.csr_matrix((fd, fi, fp), shape=A.shape)
+            else:
+                F = A
             kw = dict(symmetry="hermitian", max_coarse=200, keep=False,
                       presmoother=("gauss_seidel", {"sweep": "forward"}),
                       postsmoother=("gauss_seidel", {"sweep": "backward"}))
@@ -262,27 +269,50 @@ class SymmetricSolver:
                              self.max_iter)
 
     def _solve_cg(self, A, b, x, bnorm):
-        its, rel = self._pcg(A, b, x, bnorm, force_setup=False)
-        if self._iterations_after_setup is None:
-            self._iterations_after_setup = its
-        elif its > max(1.5 * self._iterations_after_setup, self._iterations_after_setup + 4) or rel > self.tol:
-            # the kept hierarchy has gone stale: rebuild it for the next steps (and this one if needed)
-            if rel > self.tol:
-                its2, rel = self._pcg(A, b, x, bnorm, force_setup=True)
+        """AMG-preconditioned CG with a kept hierarchy. A hierarchy that has gone stale (iterations up by
+        half) is rebuilt for the next step. A solve that fails is retried from the warm start with a fresh
+        hierarchy on the filtered matrix (unless it had just been built) and then, should that fail too,
+        on the full matrix: the
+        filtered copy can lose the spectral equivalence with A (measured on the SDD at D/Δx = 36, where
+        its hierarchy left CG at a relative residual of 1e-3 after 300 iterations and the full matrix's
+        converged in 21). Each try but the last is capped at four times the usual count (200 before the
+        count is known), so that a bad preconditioner costs tens of iterations rather than the whole cap."""
+        usual = self._iterations_after_setup
+        quick = min(self.max_iter, 200 if usual is None else max(50, 4 * usual))
+        if self._start is None or self._start.shape != x.shape:
+            self._start = np.empty_like(x)
+        start = self._start
+        start[:] = x
+        fresh = self._hierarchy is None or self._hierarchy.levels[0].A.shape != A.shape
+        its, rel = self._pcg(A, b, x, bnorm, force_setup=False, max_iter=quick)
+        if rel > self.tol:
+            # a failed try may have diverged: each retry starts again from the warm start
+            if not fresh:
+                x[:] = start
+                its2, rel = self._pcg(A, b, x, bnorm, force_setup=True, max_iter=quick)
                 its += its2
-            else:
-                self._hierarchy = None
+            if rel > self.tol:
+                x[:] = start
+                its3, rel = self._pcg(A, b, x, bnorm, force_setup=True, filtered=False, max_iter=self.max_iter)
+                its += its3
+                self.full_matrix_fallbacks += 1
+            self._iterations_after_setup = None
+        elif usual is None:
+            self._iterations_after_setup = its
+        elif its > max(1.5 * usual, usual + 4):
+            # the kept hierarchy has gone stale: rebuild it for the next steps
+            self._hierarchy = None
         return its, rel
 
-    def _pcg(self, A, b, x, bnorm, force_setup):
-        M = self._preconditioner(A, force_setup)
+    def _pcg(self, A, b, x, bnorm, force_setup, max_iter, filtered=True):
+        M = self._preconditioner(A, force_setup, filtered)
         count = [0]
 
         def callback(_):
             count[0] += 1
 
         x0 = x.copy()
-        sol, info = spla.cg(A, b, x0=x0, rtol=self.tol, atol=0.0, maxiter=self.max_iter, M=M, callback=callback)
+        sol, info = spla.cg(A, b, x0=x0, rtol=self.tol, atol=0.0, maxiter=max_iter, M=M, callback=callback)
         x[:] = sol
         rel = float(np.linalg.norm(b - A @ sol)) / bnorm
         return count[0], rel

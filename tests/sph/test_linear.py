@@ -104,3 +104,40 @@ def test_symmetric_solver_pair_is_two_single_solves(method):
     exact_a, exact_b = spla.spsolve(A.tocsc(), b_a), spla.spsolve(A.tocsc(), b_b)
     assert np.max(abs(x_a - exact_a)) <= 1e-8 * np.max(abs(exact_a))
     assert np.max(abs(x_b - exact_b)) <= 1e-8 * np.max(abs(exact_b))
+
+
+def _diagonal_first(M):
+    M = sp.csr_matrix(M)
+    M.sort_indices()
+    n = M.shape[0]
+    rows = np.repeat(np.arange(n), np.diff(M.indptr))
+    order = np.lexsort((np.where(M.indices == rows, -1, M.indices), rows))
+    return sp.csr_matrix((M.data[order], M.indices[order].astype(np.int32), M.indptr.astype(np.int32)), shape=M.shape)
+
+
+def test_amg_cg_falls_back_to_the_full_matrix_when_the_filtered_hierarchy_fails(monkeypatch):
+    """A hierarchy on the filtered copy that is no preconditioner for A (here the copy is replaced by the
+    same graph Laplacian with its unknowns shuffled) must not end the solve: the solver retries on the
+    full matrix's hierarchy, and the bad tries cost their quick caps, not the whole iteration cap."""
+    import isphcli.sph.linear as linear
+
+    A, _ = _viscous_like_matrix(48, 1.0, mass=0.0)
+    rng = np.random.default_rng(5)
+    shuffle = rng.permutation(A.shape[0])
+    unrelated = _diagonal_first(A[shuffle][:, shuffle])
+
+    def shuffled(data, indices, indptr, theta):
+        return unrelated.data.copy(), unrelated.indices.copy(), unrelated.indptr.copy()
+
+    monkeypatch.setattr(linear, "filtered_matrix", shuffled)
+    b = rng.standard_normal(A.shape[0])
+    b -= b.mean()
+    solver = SymmetricSolver("cg", 1e-8, 5000, True, "test")
+    x = np.zeros_like(b)
+    its, rel = solver.solve(A, b, x)
+    assert rel <= 1e-8
+    assert solver.full_matrix_fallbacks == 1
+    assert its <= 200 + 50
+    exact = spla.lsqr(A, b, atol=1e-14, btol=1e-14, iter_lim=100000)[0]
+    exact -= exact.mean()
+    assert np.max(abs(x - exact)) <= 1e-6 * np.max(abs(exact))

@@ -35,3 +35,30 @@ def test_implicit_startup_at_ten_times_the_explicit_limit(case):
         steady = analytic.relative_l2(rec.particle_u[-1][fluid], exact(rec.particle_y[-1][fluid], 1.0))
         print("poiseuille implicit steady", steady)
         assert steady <= 0.01  # the core target: steady Poiseuille within 1 %
+
+
+def _startup_velocity(case, theta, dt, t=0.05):
+    rec = run(case, numerics__resolution=20, domain__width=0.7, time__end=t, time__frame_interval=0.01,
+              numerics__viscous="implicit", numerics__dt_max=dt, numerics__viscous_theta=theta)
+    k = frame_at(rec, t)
+    return rec.particle_u[k][rec.particle_phase == 0]
+
+
+@pytest.mark.parametrize("case", ["poiseuille", "couette"])
+def test_time_order_of_the_implicit_predictor(case):
+    """Order in Δt of the θ-method at fixed particles: against a run at Δt/16 of the finest, backward Euler
+    (θ = 1) converges at first order, Crank–Nicolson (θ = ½) at second. The pressure is uniform in these
+    flows, so the error is the viscous predictor's alone. Steps 16, 8 and 4 times the explicit limit."""
+    steps = [0.01 / m for m in (2, 4, 8)]
+    reference = _startup_velocity(case, 0.5, steps[-1] / 16)
+    orders = {}
+    errors = {}
+    for theta in (1.0, 0.5):
+        e = [np.linalg.norm(_startup_velocity(case, theta, dt) - reference) / np.linalg.norm(reference)
+             for dt in steps]
+        errors[theta] = e
+        orders[theta] = [np.log2(e[i] / e[i + 1]) for i in range(len(e) - 1)]
+    print(case, "errors", errors, "orders", orders)
+    assert all(0.9 <= p <= 1.1 for p in orders[1.0])
+    assert all(1.8 <= p <= 2.5 for p in orders[0.5])
+    assert errors[0.5][-1] < 0.02 * errors[1.0][-1]
