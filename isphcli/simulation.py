@@ -191,6 +191,7 @@ def run_simulation(
     record.attrs.update({
         "neighbour_builds": solver.nl.builds,
         "pressure_preconditioner_setups": solver.pressure_solver.setups,
+        "pressure_full_matrix_fallbacks": getattr(solver.pressure_solver, "full_matrix_fallbacks", 0),
         "final_time": t,
     })
     if progress is not None:

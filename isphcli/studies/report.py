@@ -32,6 +32,7 @@ import numpy as np
 import yaml
 
 from .assemble import dotted_value, differing_keys, parameter_names
+from ..config.models import CaseConfig
 from ..output.atomic import write_bytes_atomic
 from .reference import table1_row
 
@@ -153,6 +154,26 @@ def _read_path(path: Path, warn) -> tuple[list[CaseData], dict]:
         ds.close()
 
 
+def with_current_defaults(config: dict) -> dict:
+    """A run's resolved config with the keys added to the schema since it was written set to their
+    defaults (a new key's default keeps the earlier behaviour), so that runs of different versions are
+    compared on the same keys; a config the current schema rejects is returned as it is."""
+    try:
+        full = CaseConfig.model_validate(config).model_dump(mode="json")
+    except Exception:
+        return config
+
+    def fill(written, defaults):
+        if not (isinstance(written, dict) and isinstance(defaults, dict)):
+            return written
+        out = dict(written)
+        for k, v in defaults.items():
+            out[k] = fill(written[k], v) if k in written else v
+        return out
+
+    return fill(config, full)
+
+
 def read_inputs(paths: list[str | os.PathLike], warn, *, sample_time: float | None = None,
                 reference: str | None = None) -> ReportInput:
     cases: list[CaseData] = []
@@ -170,6 +191,8 @@ def read_inputs(paths: list[str | os.PathLike], warn, *, sample_time: float | No
         seen[c.case_id] = n + 1
         if n:
             c.case_id = f"{c.case_id}#{n + 1}"
+    for c in cases:
+        c.config = with_current_defaults(c.config)
     varied = meta.get("varied_keys") or differing_keys([c.config for c in cases])
     for c in cases:
         c.params = {k: dotted_value(c.config, k) for k in varied}
