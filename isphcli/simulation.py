@@ -108,6 +108,8 @@ def run_simulation(
         record = RunRecord(body_names=list(setup.bodies.names), particle_phase=P.phase.copy(),
                            particle_body=P.body.copy())
         record.attrs.update(config.dimensionless_groups())
+        if setup.bodies.count:
+            record.attrs["body_volume_ratio"] = [float(r) for r in solver.body_volume_ratio]
         t = 0.0
         step = 0
         _sample(record, solver, t, solver.time_step())

@@ -19,7 +19,7 @@ import scipy.sparse as sp
 from numba import njit, prange
 
 from .cases.builders import Setup
-from .config.models import CaseConfig, GravityForm, LaplacianNormalisation, OperatorPositions, ProjectionWeights, Scheme, ViscousIntegration
+from .config.models import BodyMass, CaseConfig, GravityForm, LaplacianNormalisation, OperatorPositions, ProjectionWeights, Scheme, ViscousIntegration
 from .particles import FLUID, SOLID, WALL
 from .sph import operators as op
 from .sph import pair_cache as pc
@@ -245,6 +245,7 @@ class StepSolver:
         self.implicit = num.viscous is ViscousIntegration.implicit
         self.use_predicted = num.operator_positions is OperatorPositions.predicted
         self.mass_weights = num.projection_weights is ProjectionWeights.mass
+        self.geometric_body_mass = num.body_mass is BodyMass.geometric
         self.transpose_term = num.viscous_gradient_transpose
         self.contact_range = phys.contact_range
         self.contact_stiffness = phys.contact_stiffness
@@ -311,11 +312,18 @@ class StepSolver:
 
     # -- set-up ---------------------------------------------------------------------------------
     def _initialise_mass(self):
-        """m_i = ρ_i⁰/ψ_i⁰ (METHOD.md §11)."""
+        """m_i = ρ_i⁰/ψ_i⁰ (METHOD.md §11); with body_mass 'geometric' each body's masses scaled to ρ_s A."""
         self.nl.build(self.p.x, self.p.y)
         op.number_density_and_colour(self.p.x, self.p.y, self.box, self.nl.start, self.nl.index, self.h,
                                      self.colour, self.psi, self.chat)
         self.mass[:] = self.p.rest_density / self.psi
+        B = self.bodies
+        # Σ 1/ψ_i⁰ of each body against its shape's area A: the discrete body's volume, hence its weight
+        self.body_volume_ratio = np.array([np.sum(1.0 / self.psi[B.particles[B.start[b]:B.start[b + 1]]])
+                                           for b in range(B.count)]) / B.area if B.count else np.zeros(0)
+        if self.geometric_body_mass:
+            for b in range(B.count):
+                self.mass[B.particles[B.start[b]:B.start[b + 1]]] /= self.body_volume_ratio[b]
         self.refresh_fields(self.p.x, self.p.y)
 
     def _ensure_matrix_capacity(self):

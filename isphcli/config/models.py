@@ -62,6 +62,11 @@ class ProjectionWeights(str, Enum):
     mass = "mass"
 
 
+class BodyMass(str, Enum):
+    particles = "particles"
+    geometric = "geometric"
+
+
 class OperatorPositions(str, Enum):
     predicted = "predicted"
     current = "current"
@@ -190,6 +195,12 @@ class Numerics(_Strict):
     projection_weights: ProjectionWeights = _field(
         ProjectionWeights.number_density,
         "weights of the rigid projection (Eq. 12): w_i = 1/ψ_i (the paper's) or the mass ρ_i/ψ_i",
+    )
+    body_mass: BodyMass = _field(
+        BodyMass.particles,
+        "mass of a body's particles: 'particles' m_i = ρ_s/ψ_i⁰ (the paper's, METHOD.md §11), so the body weighs "
+        "ρ_s Σ 1/ψ_i⁰, which departs from ρ_s A by up to a few per cent and not monotonically in the resolution; "
+        "'geometric' scales each body's m_i by A/Σ 1/ψ_i⁰ so that its mass and buoyant weight are those of the shape",
     )
     neighbor_skin: float = _field(
         0.25, "Verlet skin of the neighbour list, in units of h; the list is rebuilt when a particle has moved half of it",

@@ -56,3 +56,27 @@ def test_whm_and_wam_agree_without_contrast():
     b = run_simulation(load("sdd", numerics__scheme="WAM", **base))
     assert np.array_equal(np.asarray(a.body_y), np.asarray(b.body_y))
     assert np.array_equal(np.asarray(a.body_v), np.asarray(b.body_v))
+
+
+def _disc_masses(resolution, body_mass):
+    from isphcli.cases.builders import build
+    from isphcli.step import StepSolver
+
+    cfg = load("sdd", numerics__resolution=resolution, numerics__body_mass=body_mass, output__particle_frames=False)
+    solver = StepSolver(cfg, build(cfg))
+    b = solver.bodies
+    return solver, solver.mass[b.particles[b.start[0]:b.start[1]]]
+
+
+def test_geometric_body_mass_gives_the_disc_the_mass_of_its_shape():
+    disc_mass = 1.25 * np.pi * 0.5 ** 2
+    plain, m_plain = _disc_masses(8, "particles")
+    geometric, m_geo = _disc_masses(8, "geometric")
+    # m_i = ρ_s/ψ_i⁰: at D/Δx = 8 the kernel sums make the disc 3 % too large (its weight with it)
+    assert plain.body_volume_ratio[0] == pytest.approx(m_plain.sum() / disc_mass, rel=1e-12)
+    assert abs(plain.body_volume_ratio[0] - 1.0) > 0.02
+    assert m_geo.sum() == pytest.approx(disc_mass, rel=1e-12)
+    assert np.allclose(m_geo, m_plain / plain.body_volume_ratio[0], rtol=1e-14, atol=0)
+    # only the body's particles change
+    fluid = plain.p.phase != 1
+    assert np.array_equal(plain.mass[fluid], geometric.mass[fluid])
