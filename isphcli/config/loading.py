@@ -461,6 +461,17 @@ def config_hash(config: BaseModel) -> str:
     return hashlib.sha256(resolved_yaml(config).encode("utf-8")).hexdigest()
 
 
+def read_resolved(text: str) -> CaseConfig | None:
+    """A resolved config stored by a run file or a checkpoint, read by this version: the keys added since
+    it was written take their defaults (which keep the earlier behaviour). None if this version cannot read
+    it (a key it no longer knows, a value it no longer allows)."""
+    try:
+        data = yaml.safe_load(text)
+        return CaseConfig.model_validate(data) if isinstance(data, dict) else None
+    except (yaml.YAMLError, ValidationError):
+        return None
+
+
 # ------------------------------------------------------------------------------------------- studies
 
 

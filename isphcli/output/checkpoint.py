@@ -101,8 +101,15 @@ def state_hash(config) -> str:
 
 
 def check_matches(checkpoint: "Checkpoint", config, path) -> None:
-    """``CheckpointError`` unless ``checkpoint`` was written by a run of ``config`` (up to ``output.path``)."""
-    if checkpoint.config_hash != state_hash(config):
+    """``CheckpointError`` unless ``checkpoint`` was written by a run of ``config`` (up to ``output.path``).
+    A checkpoint of an earlier version matches when its stored config, with the keys added since at their
+    defaults, is ``config``."""
+    from ..config.loading import read_resolved
+
+    if checkpoint.config_hash == state_hash(config):
+        return
+    stored = read_resolved(checkpoint.config_yaml)
+    if stored is None or state_hash(stored) != state_hash(config):
         raise CheckpointError(f"{path}: the checkpoint is of another config (config_hash "
                               f"{checkpoint.config_hash[:12]}…, this config {state_hash(config)[:12]}…); "
                               f"resume it with the config stored in it, or start afresh")

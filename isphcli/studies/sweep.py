@@ -35,7 +35,7 @@ from pathlib import Path
 import yaml
 
 from .. import __version__
-from ..config.loading import ConfigError, Study, config_hash, resolved_yaml
+from ..config.loading import ConfigError, Study, config_hash, read_resolved, resolved_yaml
 from ..config.models import CaseConfig
 from ..output.atomic import write_text_atomic
 
@@ -190,7 +190,11 @@ def _existing_state(run_path: Path) -> tuple[str | None, str | None]:
         return None, None
     try:
         with read_run_file(run_path) as ds:
-            return str(ds.attrs.get("status")), str(ds.attrs.get("config_hash", ""))
+            status, digest = str(ds.attrs.get("status")), str(ds.attrs.get("config_hash", ""))
+            # a run of an earlier version counts as unchanged when its config, with the keys added since
+            # at their defaults, is the case's
+            stored = read_resolved(str(ds.attrs.get("config", "")))
+            return status, (config_hash(stored) if stored is not None else digest)
     except RunFileError:
         return "unreadable", None
 

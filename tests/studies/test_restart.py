@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
+from isphcli.config.models import BodyMass
 from isphcli.output import checkpoint as ckpt
 from isphcli.simulation import run_simulation
 from tests.validation.runner import load
+
+ROOT = Path(__file__).resolve().parents[2]
 
 SERIES = ("time", "body_x", "body_y", "body_u", "body_v", "body_omega", "body_theta", "dt", "pressure_iterations",
           "pressure_residual", "viscous_iterations", "kinetic_energy", "max_divergence", "frame_time", "particle_x",
@@ -60,3 +65,62 @@ def test_checkpoint_of_another_config_or_a_damaged_file_is_refused(tmp_path):
         ckpt.load_checkpoint(damaged)
     assert ckpt.checkpoint_path_for(tmp_path / "run.nc") == tmp_path / "run.ckpt.npz"
     assert ckpt.run_path_for(tmp_path / "run.ckpt.npz") == tmp_path / "run.nc"
+
+
+def _as_written_before(text: str, key: str) -> str:
+    """The resolved config text of a version that did not have ``numerics.<key>`` yet."""
+    import yaml
+
+    data = yaml.safe_load(text)
+    del data["numerics"][key]
+    return yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
+
+
+def test_checkpoint_of_an_earlier_version_without_a_new_key_is_resumed(tmp_path):
+    import hashlib
+
+    cfg = _config()
+    old_text = _as_written_before(ckpt.resolved_text(cfg), "body_mass")
+    state = ckpt.Checkpoint(config_yaml=old_text, config_hash=hashlib.sha256(old_text.encode()).hexdigest(),
+                            loop=None, record=None, arrays={}, solver_state={}, scalars={})
+    ckpt.check_matches(state, cfg, tmp_path / "old.ckpt.npz")  # the new key at its default: the same run
+    geometric = cfg.model_copy(update={"numerics": cfg.numerics.model_copy(update={"body_mass": BodyMass.geometric})})
+    with pytest.raises(ckpt.CheckpointError, match="another config"):
+        ckpt.check_matches(state, geometric, tmp_path / "old.ckpt.npz")
+    removed = old_text.replace("numerics:\n", "numerics:\n  a_key_this_version_does_not_know: 1\n", 1)
+    state.config_yaml, state.config_hash = removed, "0" * 64
+    with pytest.raises(ckpt.CheckpointError, match="another config"):
+        ckpt.check_matches(state, cfg, tmp_path / "old.ckpt.npz")
+
+
+def test_sweep_skips_a_complete_run_of_an_earlier_version_without_a_new_key(tmp_path):
+    from isphcli.config.loading import load_study
+    from isphcli.output.runfile import write_run_file
+    from isphcli.studies.sweep import RUN_FILE, plan
+
+    study_file = tmp_path / "s.yaml"
+    study_file.write_text(
+        "base: " + str(ROOT / "configs" / "sdd.yaml") + "\nname: s\nset:\n  numerics.resolution: 8\n"
+        "  time.end: 0.1\n  output.particle_frames: false\nvary:\n  numerics.viscosity_ratio: [1, 3]\n")
+    study = load_study(study_file)
+    out = tmp_path / "out"
+    first = plan(study, out)
+    for case in first:
+        record = run_simulation(case.config.model_copy(update={"time": case.config.time.model_copy(
+            update={"max_steps": 1, "end": 0.1})}))
+        record.status = "completed"
+        case.directory.mkdir(parents=True)
+        write_run_file(record, case.config, case.directory / RUN_FILE)
+    # make the second case's file look like one written before numerics.body_mass existed
+    import hashlib
+
+    import netCDF4
+
+    path = first[1].directory / RUN_FILE
+    with netCDF4.Dataset(path, "a") as nc:
+        old_text = _as_written_before(nc.getncattr("config"), "body_mass")
+        nc.setncattr("config", old_text)
+        nc.setncattr("config_hash", hashlib.sha256(old_text.encode()).hexdigest())
+    assert [c.action for c in plan(study, out)] == ["skip", "skip"]
+    changed = load_study(study_file, overrides={"numerics.body_mass": "geometric"})
+    assert [c.action for c in plan(changed, out)] == ["rerun", "rerun"]
