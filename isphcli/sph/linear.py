@@ -18,6 +18,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numba import njit, prange
 
+from .multigrid import VCycle, v_cycle
+
 
 class SolverDidNotConverge(RuntimeError):
     pass
@@ -73,20 +75,21 @@ def filtered_matrix(data, indices, indptr, theta):
     """Sparser copy of a symmetric matrix with non-positive off-diagonals, for building the AMG hierarchy:
     off-diagonal a_ij is kept when |a_ij| ≥ θ √(m_i m_j), m_i the largest off-diagonal magnitude of row i
     (a symmetric criterion), and a dropped entry is added to the diagonal so that row sums (zero for a
-    graph Laplacian) are preserved. The diagonal stays the first entry of each row."""
+    graph Laplacian) are preserved. The diagonal becomes the first entry of each row."""
     n = indptr.shape[0] - 1
     rowmax = np.zeros(n)
     for i in range(n):
         m = 0.0
-        for k in range(indptr[i] + 1, indptr[i + 1]):
-            m = max(m, abs(data[k]))
+        for k in range(indptr[i], indptr[i + 1]):
+            if indices[k] != i:
+                m = max(m, abs(data[k]))
         rowmax[i] = m
     counts = np.zeros(n + 1, np.int64)
     for i in range(n):
         c = 1
-        for k in range(indptr[i] + 1, indptr[i + 1]):
+        for k in range(indptr[i], indptr[i + 1]):
             j = indices[k]
-            if abs(data[k]) >= theta * math.sqrt(rowmax[i] * rowmax[j]):
+            if j != i and abs(data[k]) >= theta * math.sqrt(rowmax[i] * rowmax[j]):
                 c += 1
         counts[i + 1] = counts[i] + c
     out_data = np.empty(counts[n])
@@ -94,10 +97,15 @@ def filtered_matrix(data, indices, indptr, theta):
     for i in range(n):
         w = counts[i]
         out_indices[w] = i
-        diag = data[indptr[i]]
+        diag = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            if indices[k] == i:
+                diag += data[k]
         w += 1
-        for k in range(indptr[i] + 1, indptr[i + 1]):
+        for k in range(indptr[i], indptr[i + 1]):
             j = indices[k]
+            if j == i:
+                continue
             if abs(data[k]) >= theta * math.sqrt(rowmax[i] * rowmax[j]):
                 out_data[w] = data[k]
                 out_indices[w] = j
@@ -146,6 +154,50 @@ def _diagonal_pcg(data, indices, indptr, b, x, r, z, p, q, tol, bnorm, max_iter)
     return it, rel
 
 
+@njit(cache=True)
+def _amg_pcg(data, indices, indptr, b, x, r, z, p, q, tol, bnorm, max_iter,
+             a_data, a_indices, a_indptr, a_row0, a_nnz0, p_data, p_indices, p_indptr, p_row0, p_nnz0,
+             r_data, r_indices, r_indptr, r_row0, r_nnz0, sizes, vec0, coarse_inverse, cx, cb, cres):
+    """Conjugate gradients preconditioned by one AMG V-cycle (``multigrid.v_cycle``), in one compiled
+    call; returns (iterations, relative residual ‖b − A x‖/‖b‖ recomputed at the end)."""
+    n = b.shape[0]
+    csr_matvec(data, indices, indptr, x, q)
+    for i in range(n):
+        r[i] = b[i] - q[i]
+    rel = math.sqrt(_dot(r, r)) / bnorm
+    it = 0
+    if rel > tol:
+        v_cycle(a_data, a_indices, a_indptr, a_row0, a_nnz0, p_data, p_indices, p_indptr, p_row0, p_nnz0,
+                r_data, r_indices, r_indptr, r_row0, r_nnz0, sizes, vec0, coarse_inverse, r, cx, cb, cres, z)
+        for i in range(n):
+            p[i] = z[i]
+        rz = _dot(r, z)
+        while rel > tol and it < max_iter:
+            csr_matvec(data, indices, indptr, p, q)
+            pq = _dot(p, q)
+            if not pq > 0.0:
+                break
+            alpha = rz / pq
+            for i in range(n):
+                x[i] += alpha * p[i]
+                r[i] -= alpha * q[i]
+            it += 1
+            rel = math.sqrt(_dot(r, r)) / bnorm
+            if not rel > tol:
+                break
+            v_cycle(a_data, a_indices, a_indptr, a_row0, a_nnz0, p_data, p_indices, p_indptr, p_row0, p_nnz0,
+                    r_data, r_indices, r_indptr, r_row0, r_nnz0, sizes, vec0, coarse_inverse, r, cx, cb, cres, z)
+            rz_new = _dot(r, z)
+            beta = rz_new / rz
+            rz = rz_new
+            for i in range(n):
+                p[i] = z[i] + beta * p[i]
+    csr_matvec(data, indices, indptr, x, q)
+    for i in range(n):
+        r[i] = b[i] - q[i]
+    return it, math.sqrt(_dot(r, r)) / bnorm
+
+
 class SymmetricSolver:
     """Solves A x = b for a symmetric positive (semi-)definite CSR matrix, warm-started.
 
@@ -164,6 +216,8 @@ class SymmetricSolver:
         self.name = name
         self.filter_theta = filter_theta
         self._hierarchy = None
+        self._cycle = None  # the hierarchy's V-cycle, compiled (multigrid.VCycle); derived, not checkpointed
+        self._cycle_of = None
         self._iterations_after_setup = None
         self.setups = 0
         self.full_matrix_fallbacks = 0
@@ -215,7 +269,10 @@ class SymmetricSolver:
                 np.random.set_state(state)
             self._iterations_after_setup = None
             self.setups += 1
-        return self._hierarchy.aspreconditioner(cycle="V")
+            self._cycle = None
+        if self._cycle is None or self._cycle_of is not self._hierarchy:
+            self._cycle, self._cycle_of = VCycle(self._hierarchy), self._hierarchy
+        return self._cycle
 
     def solve(self, A: sp.csr_matrix, b: np.ndarray, x: np.ndarray) -> tuple[int, float]:
         """Overwrites x (the warm start) with the solution; returns (iterations, relative residual)."""
@@ -305,17 +362,13 @@ class SymmetricSolver:
         return its, rel
 
     def _pcg(self, A, b, x, bnorm, force_setup, max_iter, filtered=True):
-        M = self._preconditioner(A, force_setup, filtered)
-        count = [0]
-
-        def callback(_):
-            count[0] += 1
-
-        x0 = x.copy()
-        sol, info = spla.cg(A, b, x0=x0, rtol=self.tol, atol=0.0, maxiter=max_iter, M=M, callback=callback)
-        x[:] = sol
-        rel = float(np.linalg.norm(b - A @ sol)) / bnorm
-        return count[0], rel
+        cycle = self._preconditioner(A, force_setup, filtered)
+        n = b.shape[0]
+        if self._work is None or self._work.shape[1] != n:
+            self._work = np.empty((4, n))
+        w = self._work
+        return _amg_pcg(A.data, A.indices, A.indptr, b, x, w[0], w[1], w[2], w[3], self.tol, bnorm, max_iter,
+                        *cycle.kernel_arguments())
 
 
 @njit(cache=True, parallel=True)

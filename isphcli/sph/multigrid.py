@@ -1,0 +1,146 @@
+"""The V-cycle of a smoothed-aggregation AMG hierarchy as one compiled kernel.
+
+pyamg builds the hierarchy (aggregation, smoothed prolongators, Galerkin coarse operators); applying it
+as a preconditioner through pyamg costs a Python call per level and smoother, two extra residual
+norms per cycle and BSR kernels on the coarse levels. ``VCycle`` copies the hierarchy into flat CSR
+arrays once and runs the same cycle as ``MultilevelSolver.aspreconditioner(cycle="V")`` with forward
+Gauss–Seidel before and backward Gauss–Seidel after the coarse correction, and the pseudo-inverse on the
+coarsest level: one V-cycle from a zero start. Forward-then-backward Gauss–Seidel keeps the cycle a
+symmetric positive (semi-)definite operator, as conjugate gradients need. The whole cycle is serial: the
+smoothers are sequential by nature, and the residuals and transfers are too short for a parallel region
+to pay (measured: a parallel version was slower on the 2-core machine), so the result does not depend on
+the thread count.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from numba import njit
+
+
+@njit(cache=True)
+def _gauss_seidel(data, indices, indptr, row0, nnz0, vec0, n, x, b, forward):
+    for step in range(n):
+        i = step if forward else n - 1 - step
+        diag = 0.0
+        s = b[vec0 + i]
+        for k in range(nnz0 + indptr[row0 + i], nnz0 + indptr[row0 + i + 1]):
+            j = indices[k]
+            if j == i:
+                diag += data[k]
+            else:
+                s -= data[k] * x[vec0 + j]
+        if diag != 0.0:
+            x[vec0 + i] = s / diag
+
+
+@njit(cache=True)
+def _residual(data, indices, indptr, row0, nnz0, vec0, n, x, b, out):
+    for i in range(n):
+        s = b[vec0 + i]
+        for k in range(nnz0 + indptr[row0 + i], nnz0 + indptr[row0 + i + 1]):
+            s -= data[k] * x[vec0 + indices[k]]
+        out[vec0 + i] = s
+
+
+@njit(cache=True)
+def _transfer(data, indices, indptr, row0, nnz0, n_rows, src, src0, dst, dst0, accumulate):
+    """dst[dst0:dst0+n_rows] (+)= M src[src0:], M one CSR block of the flat arrays."""
+    for i in range(n_rows):
+        s = 0.0
+        for k in range(nnz0 + indptr[row0 + i], nnz0 + indptr[row0 + i + 1]):
+            s += data[k] * src[src0 + indices[k]]
+        if accumulate:
+            dst[dst0 + i] += s
+        else:
+            dst[dst0 + i] = s
+
+
+@njit(cache=True)
+def v_cycle(a_data, a_indices, a_indptr, a_row0, a_nnz0,
+            p_data, p_indices, p_indptr, p_row0, p_nnz0,
+            r_data, r_indices, r_indptr, r_row0, r_nnz0,
+            sizes, vec0, coarse_inverse, rhs, x, b, res, out):
+    """out = one V-cycle applied to rhs (zero start); x, b, res are work vectors of all levels together."""
+    levels = sizes.shape[0]
+    n0 = sizes[0]
+    for i in range(n0):
+        b[i] = rhs[i]
+    for lvl in range(levels - 1):
+        n = sizes[lvl]
+        v = vec0[lvl]
+        for i in range(n):
+            x[v + i] = 0.0
+        _gauss_seidel(a_data, a_indices, a_indptr, a_row0[lvl], a_nnz0[lvl], v, n, x, b, True)
+        _residual(a_data, a_indices, a_indptr, a_row0[lvl], a_nnz0[lvl], v, n, x, b, res)
+        _transfer(r_data, r_indices, r_indptr, r_row0[lvl], r_nnz0[lvl], sizes[lvl + 1], res, v, b,
+                  vec0[lvl + 1], False)
+    last = levels - 1
+    nc = sizes[last]
+    vc = vec0[last]
+    for i in range(nc):
+        s = 0.0
+        for j in range(nc):
+            s += coarse_inverse[i, j] * b[vc + j]
+        x[vc + i] = s
+    for lvl in range(levels - 2, -1, -1):
+        n = sizes[lvl]
+        v = vec0[lvl]
+        _transfer(p_data, p_indices, p_indptr, p_row0[lvl], p_nnz0[lvl], n, x, vec0[lvl + 1], x, v, True)
+        _gauss_seidel(a_data, a_indices, a_indptr, a_row0[lvl], a_nnz0[lvl], v, n, x, b, False)
+    for i in range(n0):
+        out[i] = x[i]
+
+
+def _flatten(matrices):
+    """CSR blocks concatenated: data, indices, indptr and each block's start in indptr and in data."""
+    mats = [sp.csr_matrix(m) for m in matrices]
+    for m in mats:
+        m.sort_indices()
+    row0 = np.zeros(max(len(mats), 1), np.int64)
+    nnz0 = np.zeros(max(len(mats), 1), np.int64)
+    data, indices, indptr = [], [], []
+    r = z = 0
+    for k, m in enumerate(mats):
+        row0[k], nnz0[k] = r, z
+        data.append(m.data.astype(np.float64))
+        indices.append(m.indices.astype(np.int64))
+        indptr.append(m.indptr.astype(np.int64))
+        r += m.shape[0] + 1
+        z += m.nnz
+    cat = (lambda parts, dtype: np.concatenate(parts).astype(dtype) if parts else np.zeros(1, dtype))
+    return cat(data, np.float64), cat(indices, np.int64), cat(indptr, np.int64), row0, nnz0
+
+
+class VCycle:
+    """``apply(r, out)``: the V-cycle of a pyamg hierarchy (Gauss–Seidel forward/backward smoothing and a
+    pseudo-inverse coarse solve, as built by ``SymmetricSolver``), allocation-free after construction."""
+
+    def __init__(self, hierarchy):
+        from scipy.linalg import pinv
+
+        levels = hierarchy.levels
+        self.sizes = np.array([lvl.A.shape[0] for lvl in levels], np.int64)
+        self.vec0 = np.concatenate(([0], np.cumsum(self.sizes)[:-1])).astype(np.int64)
+        fine = levels[:-1]
+        self._a = _flatten([lvl.A for lvl in fine])
+        self._p = _flatten([lvl.P for lvl in fine])
+        self._r = _flatten([lvl.R for lvl in fine])
+        self.coarse_inverse = np.ascontiguousarray(pinv(levels[-1].A.toarray()), dtype=np.float64)
+        total = int(self.sizes.sum())
+        self._x = np.zeros(total)
+        self._b = np.zeros(total)
+        self._res = np.zeros(total)
+        self.shape = (int(self.sizes[0]), int(self.sizes[0]))
+
+    def kernel_arguments(self) -> tuple:
+        """``v_cycle``'s arguments without rhs and out: the flat hierarchy, then its three work vectors
+        (for compiled callers such as the conjugate gradients of ``linear.SymmetricSolver``)."""
+        return (*self._a, *self._p, *self._r, self.sizes, self.vec0, self.coarse_inverse,
+                self._x, self._b, self._res)
+
+    def apply(self, rhs: np.ndarray, out: np.ndarray) -> np.ndarray:
+        v_cycle(*self._a, *self._p, *self._r, self.sizes, self.vec0, self.coarse_inverse, rhs,
+                self._x, self._b, self._res, out)
+        return out

@@ -1,0 +1,64 @@
+"""The compiled V-cycle is pyamg's V-cycle (same hierarchy, same smoothers), and symmetric."""
+
+import numpy as np
+import pyamg
+import pytest
+import scipy.sparse as sp
+
+from isphcli.sph.linear import SymmetricSolver
+from isphcli.sph.multigrid import VCycle
+
+
+def _graph_laplacian(n):
+    """Neumann 5-point Laplacian on an n × n grid with random positive edge weights (singular)."""
+    rng = np.random.default_rng(3)
+    idx = np.arange(n * n).reshape(n, n)
+    rows = np.concatenate([idx[:, :-1].ravel(), idx[:-1, :].ravel()])
+    cols = np.concatenate([idx[:, 1:].ravel(), idx[1:, :].ravel()])
+    w = rng.uniform(0.5, 2.0, rows.size)
+    W = sp.coo_matrix((w, (rows, cols)), shape=(n * n, n * n))
+    W = (W + W.T).tocsr()
+    return (sp.diags(np.asarray(W.sum(axis=1)).ravel()) - W).tocsr()
+
+
+@pytest.mark.parametrize("n", [6, 60])  # one level (below max_coarse) and a four-level hierarchy
+def test_compiled_v_cycle_equals_pyamg_and_is_symmetric(n):
+    A = _graph_laplacian(n)
+    solver = SymmetricSolver("cg", 1e-8, 500, singular=True, name="test")
+    solver._preconditioner(A, force=True)
+    hierarchy = solver._hierarchy
+    cycle = VCycle(hierarchy)
+    assert len(cycle.sizes) == len(hierarchy.levels) and (n > 10) == (len(hierarchy.levels) > 1)
+    rng = np.random.default_rng(0)
+    u, v = rng.standard_normal((2, n * n))
+    u -= u.mean()
+    v -= v.mean()
+    expected = hierarchy.aspreconditioner(cycle="V") @ u
+    got = cycle.apply(u, np.empty_like(u))
+    assert np.linalg.norm(got - expected) <= 1e-13 * np.linalg.norm(expected)
+    mv = cycle.apply(v, np.empty_like(v))
+    assert abs(v @ got - u @ mv) <= 1e-12 * np.linalg.norm(got) * np.linalg.norm(v)
+
+
+def test_pressure_solve_with_the_compiled_cycle_converges_like_pyamg():
+    A = pyamg.gallery.poisson((80, 80), format="csr")
+    b = np.random.default_rng(1).standard_normal(A.shape[0])
+    solver = SymmetricSolver("cg", 1e-10, 200, singular=False, name="test")
+    x = np.zeros_like(b)
+    its, rel = solver.solve(A, b, x)
+    assert rel <= 1e-10 and np.linalg.norm(b - A @ x) <= 1e-10 * np.linalg.norm(b)
+    ml = solver._hierarchy
+    residuals = []
+    ml.solve(b, x0=np.zeros_like(b), tol=1e-10, accel="cg", residuals=residuals)
+    assert abs(its - (len(residuals) - 1)) <= 1
+
+
+def test_filtered_copy_is_symmetric_whatever_the_order_of_a_rows_entries():
+    from isphcli.sph.linear import filtered_matrix
+
+    A = _graph_laplacian(12)  # canonical CSR: the diagonal sits between its row's neighbours
+    F = sp.csr_matrix(filtered_matrix(A.data, A.indices, A.indptr, 0.5), shape=A.shape)
+    assert abs(F - F.T).max() == 0.0
+    assert np.abs(np.asarray(F.sum(axis=1))).max() < 1e-12  # dropped entries lumped into the diagonal
+    assert np.all(F.indices[F.indptr[:-1]] == np.arange(A.shape[0]))  # diagonal first
+    assert F.nnz < A.nnz
