@@ -25,6 +25,13 @@ class SolverDidNotConverge(RuntimeError):
     pass
 
 
+def unsigned(index: np.ndarray) -> np.ndarray:
+    """A non-negative int32 index array viewed as uint32 (no copy): numba then skips the negative-index
+    test on every access, which halves the time of a CSR loop. Other types are returned as they are
+    (uint64 would turn mixed arithmetic with int64 into floats)."""
+    return index.view(np.uint32) if index.dtype == np.int32 else index
+
+
 @njit(cache=True, parallel=True)
 def csr_matvec(data, indices, indptr, x, out):
     for i in prange(indptr.shape[0] - 1):
@@ -156,8 +163,8 @@ def _diagonal_pcg(data, indices, indptr, b, x, r, z, p, q, tol, bnorm, max_iter)
 
 @njit(cache=True)
 def _amg_pcg(data, indices, indptr, b, x, r, z, p, q, tol, bnorm, max_iter,
-             a_data, a_indices, a_indptr, a_row0, a_nnz0, p_data, p_indices, p_indptr, p_row0, p_nnz0,
-             r_data, r_indices, r_indptr, r_row0, r_nnz0, sizes, vec0, coarse_inverse, cx, cb, cres):
+             a_data, a_indices, a_indptr, a_row0, p_data, p_indices, p_indptr, p_row0,
+             r_data, r_indices, r_indptr, r_row0, sizes, vec0, coarse_inverse, cx, cb, cres):
     """Conjugate gradients preconditioned by one AMG V-cycle (``multigrid.v_cycle``), in one compiled
     call; returns (iterations, relative residual ‖b − A x‖/‖b‖ recomputed at the end)."""
     n = b.shape[0]
@@ -167,8 +174,8 @@ def _amg_pcg(data, indices, indptr, b, x, r, z, p, q, tol, bnorm, max_iter,
     rel = math.sqrt(_dot(r, r)) / bnorm
     it = 0
     if rel > tol:
-        v_cycle(a_data, a_indices, a_indptr, a_row0, a_nnz0, p_data, p_indices, p_indptr, p_row0, p_nnz0,
-                r_data, r_indices, r_indptr, r_row0, r_nnz0, sizes, vec0, coarse_inverse, r, cx, cb, cres, z)
+        v_cycle(a_data, a_indices, a_indptr, a_row0, p_data, p_indices, p_indptr, p_row0,
+                r_data, r_indices, r_indptr, r_row0, sizes, vec0, coarse_inverse, r, cx, cb, cres, z)
         for i in range(n):
             p[i] = z[i]
         rz = _dot(r, z)
@@ -185,8 +192,8 @@ def _amg_pcg(data, indices, indptr, b, x, r, z, p, q, tol, bnorm, max_iter,
             rel = math.sqrt(_dot(r, r)) / bnorm
             if not rel > tol:
                 break
-            v_cycle(a_data, a_indices, a_indptr, a_row0, a_nnz0, p_data, p_indices, p_indptr, p_row0, p_nnz0,
-                    r_data, r_indices, r_indptr, r_row0, r_nnz0, sizes, vec0, coarse_inverse, r, cx, cb, cres, z)
+            v_cycle(a_data, a_indices, a_indptr, a_row0, p_data, p_indices, p_indptr, p_row0,
+                    r_data, r_indices, r_indptr, r_row0, sizes, vec0, coarse_inverse, r, cx, cb, cres, z)
             rz_new = _dot(r, z)
             beta = rz_new / rz
             rz = rz_new
@@ -314,7 +321,7 @@ class SymmetricSolver:
         if self._tmp is None or self._tmp.shape[0] != n:
             self._tmp = np.empty(n)
             self._resid = np.empty(n)
-        return _jacobi(A.data, A.indices, A.indptr, b, x, self._tmp, self._resid, self.tol, bnorm,
+        return _jacobi(A.data, unsigned(A.indices), unsigned(A.indptr), b, x, self._tmp, self._resid, self.tol, bnorm,
                        self.max_iter, 10, self.singular)
 
     def _solve_diagonal_cg(self, A, b, x, bnorm):
@@ -322,7 +329,7 @@ class SymmetricSolver:
         if self._work is None or self._work.shape[1] != n:
             self._work = np.empty((4, n))
         w = self._work
-        return _diagonal_pcg(A.data, A.indices, A.indptr, b, x, w[0], w[1], w[2], w[3], self.tol, bnorm,
+        return _diagonal_pcg(A.data, unsigned(A.indices), unsigned(A.indptr), b, x, w[0], w[1], w[2], w[3], self.tol, bnorm,
                              self.max_iter)
 
     def _solve_cg(self, A, b, x, bnorm):
@@ -367,7 +374,7 @@ class SymmetricSolver:
         if self._work is None or self._work.shape[1] != n:
             self._work = np.empty((4, n))
         w = self._work
-        return _amg_pcg(A.data, A.indices, A.indptr, b, x, w[0], w[1], w[2], w[3], self.tol, bnorm, max_iter,
+        return _amg_pcg(A.data, unsigned(A.indices), unsigned(A.indptr), b, x, w[0], w[1], w[2], w[3], self.tol, bnorm, max_iter,
                         *cycle.kernel_arguments())
 
 

@@ -19,38 +19,44 @@ import scipy.sparse as sp
 from numba import njit
 
 
+# Index arrays are unsigned (uint32) and global: column indices point into the vector of all levels
+# together and row pointers into the data of all levels together. An unsigned index spares numba the
+# negative-index (wrap-around) test on every entry, which made these loops twice as slow as scipy's.
+
+
 @njit(cache=True)
-def _gauss_seidel(data, indices, indptr, row0, nnz0, vec0, n, x, b, forward):
+def _gauss_seidel(data, indices, indptr, row0, v, n, x, b, forward):
     for step in range(n):
         i = step if forward else n - 1 - step
+        g = v + i
         diag = 0.0
-        s = b[vec0 + i]
-        for k in range(nnz0 + indptr[row0 + i], nnz0 + indptr[row0 + i + 1]):
+        s = b[g]
+        for k in range(indptr[row0 + i], indptr[row0 + i + 1]):
             j = indices[k]
-            if j == i:
+            if j == g:
                 diag += data[k]
             else:
-                s -= data[k] * x[vec0 + j]
+                s -= data[k] * x[j]
         if diag != 0.0:
-            x[vec0 + i] = s / diag
+            x[g] = s / diag
 
 
 @njit(cache=True)
-def _residual(data, indices, indptr, row0, nnz0, vec0, n, x, b, out):
+def _residual(data, indices, indptr, row0, v, n, x, b, out):
     for i in range(n):
-        s = b[vec0 + i]
-        for k in range(nnz0 + indptr[row0 + i], nnz0 + indptr[row0 + i + 1]):
-            s -= data[k] * x[vec0 + indices[k]]
-        out[vec0 + i] = s
+        s = b[v + i]
+        for k in range(indptr[row0 + i], indptr[row0 + i + 1]):
+            s -= data[k] * x[indices[k]]
+        out[v + i] = s
 
 
 @njit(cache=True)
-def _transfer(data, indices, indptr, row0, nnz0, n_rows, src, src0, dst, dst0, accumulate):
-    """dst[dst0:dst0+n_rows] (+)= M src[src0:], M one CSR block of the flat arrays."""
+def _transfer(data, indices, indptr, row0, dst0, n_rows, src, dst, accumulate):
+    """dst[dst0:dst0+n_rows] (+)= M src, M one block of the flat arrays (its columns global in src)."""
     for i in range(n_rows):
         s = 0.0
-        for k in range(nnz0 + indptr[row0 + i], nnz0 + indptr[row0 + i + 1]):
-            s += data[k] * src[src0 + indices[k]]
+        for k in range(indptr[row0 + i], indptr[row0 + i + 1]):
+            s += data[k] * src[indices[k]]
         if accumulate:
             dst[dst0 + i] += s
         else:
@@ -58,10 +64,8 @@ def _transfer(data, indices, indptr, row0, nnz0, n_rows, src, src0, dst, dst0, a
 
 
 @njit(cache=True)
-def v_cycle(a_data, a_indices, a_indptr, a_row0, a_nnz0,
-            p_data, p_indices, p_indptr, p_row0, p_nnz0,
-            r_data, r_indices, r_indptr, r_row0, r_nnz0,
-            sizes, vec0, coarse_inverse, rhs, x, b, res, out):
+def v_cycle(a_data, a_indices, a_indptr, a_row0, p_data, p_indices, p_indptr, p_row0,
+            r_data, r_indices, r_indptr, r_row0, sizes, vec0, coarse_inverse, rhs, x, b, res, out):
     """out = one V-cycle applied to rhs (zero start); x, b, res are work vectors of all levels together."""
     levels = sizes.shape[0]
     n0 = sizes[0]
@@ -72,10 +76,9 @@ def v_cycle(a_data, a_indices, a_indptr, a_row0, a_nnz0,
         v = vec0[lvl]
         for i in range(n):
             x[v + i] = 0.0
-        _gauss_seidel(a_data, a_indices, a_indptr, a_row0[lvl], a_nnz0[lvl], v, n, x, b, True)
-        _residual(a_data, a_indices, a_indptr, a_row0[lvl], a_nnz0[lvl], v, n, x, b, res)
-        _transfer(r_data, r_indices, r_indptr, r_row0[lvl], r_nnz0[lvl], sizes[lvl + 1], res, v, b,
-                  vec0[lvl + 1], False)
+        _gauss_seidel(a_data, a_indices, a_indptr, a_row0[lvl], v, n, x, b, True)
+        _residual(a_data, a_indices, a_indptr, a_row0[lvl], v, n, x, b, res)
+        _transfer(r_data, r_indices, r_indptr, r_row0[lvl], vec0[lvl + 1], sizes[lvl + 1], res, b, False)
     last = levels - 1
     nc = sizes[last]
     vc = vec0[last]
@@ -87,30 +90,31 @@ def v_cycle(a_data, a_indices, a_indptr, a_row0, a_nnz0,
     for lvl in range(levels - 2, -1, -1):
         n = sizes[lvl]
         v = vec0[lvl]
-        _transfer(p_data, p_indices, p_indptr, p_row0[lvl], p_nnz0[lvl], n, x, vec0[lvl + 1], x, v, True)
-        _gauss_seidel(a_data, a_indices, a_indptr, a_row0[lvl], a_nnz0[lvl], v, n, x, b, False)
+        _transfer(p_data, p_indices, p_indptr, p_row0[lvl], v, n, x, x, True)
+        _gauss_seidel(a_data, a_indices, a_indptr, a_row0[lvl], v, n, x, b, False)
     for i in range(n0):
         out[i] = x[i]
 
 
-def _flatten(matrices):
-    """CSR blocks concatenated: data, indices, indptr and each block's start in indptr and in data."""
+def _flatten(matrices, column_offsets):
+    """CSR blocks concatenated with global indices (uint32): data, indices (+ the block's column offset),
+    indptr (+ the block's start in data), and each block's start in indptr."""
     mats = [sp.csr_matrix(m) for m in matrices]
-    for m in mats:
-        m.sort_indices()
     row0 = np.zeros(max(len(mats), 1), np.int64)
-    nnz0 = np.zeros(max(len(mats), 1), np.int64)
     data, indices, indptr = [], [], []
     r = z = 0
     for k, m in enumerate(mats):
-        row0[k], nnz0[k] = r, z
+        m.sort_indices()
+        row0[k] = r
         data.append(m.data.astype(np.float64))
-        indices.append(m.indices.astype(np.int64))
-        indptr.append(m.indptr.astype(np.int64))
+        indices.append(m.indices.astype(np.int64) + int(column_offsets[k]))
+        indptr.append(m.indptr.astype(np.int64) + z)
         r += m.shape[0] + 1
         z += m.nnz
+    if max(z, int(max((i.max() for i in indices if i.size), default=0))) >= 2 ** 32:
+        raise ValueError("hierarchy too large for 32-bit indices")
     cat = (lambda parts, dtype: np.concatenate(parts).astype(dtype) if parts else np.zeros(1, dtype))
-    return cat(data, np.float64), cat(indices, np.int64), cat(indptr, np.int64), row0, nnz0
+    return cat(data, np.float64), cat(indices, np.uint32), cat(indptr, np.uint32), row0
 
 
 class VCycle:
@@ -124,9 +128,9 @@ class VCycle:
         self.sizes = np.array([lvl.A.shape[0] for lvl in levels], np.int64)
         self.vec0 = np.concatenate(([0], np.cumsum(self.sizes)[:-1])).astype(np.int64)
         fine = levels[:-1]
-        self._a = _flatten([lvl.A for lvl in fine])
-        self._p = _flatten([lvl.P for lvl in fine])
-        self._r = _flatten([lvl.R for lvl in fine])
+        self._a = _flatten([lvl.A for lvl in fine], self.vec0[:len(fine)])
+        self._p = _flatten([lvl.P for lvl in fine], self.vec0[1:len(fine) + 1])
+        self._r = _flatten([lvl.R for lvl in fine], self.vec0[:len(fine)])
         self.coarse_inverse = np.ascontiguousarray(pinv(levels[-1].A.toarray()), dtype=np.float64)
         total = int(self.sizes.sum())
         self._x = np.zeros(total)
