@@ -549,7 +549,7 @@ class StiffBlockPairCG:
             self._work = np.empty((8, n))
         r_a, r_b, z_a, z_b, p_a, p_b, q_a, q_b = self._work
         rows, lu = self._factorise(A)
-        data, indices, indptr = A.data, A.indices, A.indptr
+        data, indices, indptr = A.data, unsigned(A.indices), unsigned(A.indptr)
 
         def precondition():
             _diagonal_part(data, indptr, r_a, r_b, z_a, z_b)
