@@ -106,12 +106,13 @@ def check_matches(checkpoint: "Checkpoint", config, path) -> None:
     defaults, is ``config``."""
     from ..config.loading import read_resolved
 
-    if checkpoint.config_hash == state_hash(config):
+    expected = state_hash(config)
+    if checkpoint.config_hash == expected:
         return
     stored = read_resolved(checkpoint.config_yaml)
-    if stored is None or state_hash(stored) != state_hash(config):
+    if stored is None or state_hash(stored) != expected:
         raise CheckpointError(f"{path}: the checkpoint is of another config (config_hash "
-                              f"{checkpoint.config_hash[:12]}…, this config {state_hash(config)[:12]}…); "
+                              f"{checkpoint.config_hash[:12]}…, this config {expected[:12]}…); "
                               f"resume it with the config stored in it, or start afresh")
 
 

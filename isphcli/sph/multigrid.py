@@ -136,7 +136,6 @@ class VCycle:
         self._x = np.zeros(total)
         self._b = np.zeros(total)
         self._res = np.zeros(total)
-        self.shape = (int(self.sizes[0]), int(self.sizes[0]))
 
     def kernel_arguments(self) -> tuple:
         """``v_cycle``'s arguments without rhs and out: the flat hierarchy, then its three work vectors
