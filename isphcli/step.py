@@ -161,12 +161,14 @@ class StepSolver:
     # What a restart needs (``restart_state``): the particles, the bodies and the neighbour list as a whole, the
     # linear solvers' own state (``*_solver.checkpoint_state``), and the arrays below, which a step or the choice
     # of the next time step reads before it writes them: the pressure warm start, the ρ and μ of the last
-    # step's positions (the time-step limits of Eq. 18), the running gap minima and the contact-step count.
+    # step's positions (the time-step limits of Eq. 18), the running gap minima, the contact-step count, and the last
+    # step's predictor input and output with its Δt (the viscous warm start).
     # Every other array is either rebuilt identically from the config at construction (SETUP_ARRAYS) or
     # overwritten in each step before it is read; tests/output/test_restart_state.py keeps the lists complete
     # and tests/studies/test_restart.py shows that they suffice for a bitwise restart.
     STATE_OWNERS = ("p", "bodies", "nl")
-    STATE_ARRAYS = ("p_previous", "rho", "mu", "body_gap_min", "wall_gap_min", "contact_steps")
+    STATE_ARRAYS = ("p_previous", "rho", "mu", "body_gap_min", "wall_gap_min", "contact_steps", "u_free", "v_free",
+                    "u_old", "v_old", "previous_dt")
     SETUP_ARRAYS = ("colour", "material_density", "is_wall", "movable", "wall_u", "wall_v", "dirichlet", "wall_axis",
                     "wall_plane", "held", "all_bodies", "contact_wall_axis", "contact_wall_position",
                     "mu_base_field", "mass", "body_volume_ratio", "body_mass", "body_inertia")
@@ -222,6 +224,7 @@ class StepSolver:
         self.wall_plane = setup.wall_plane
         self.p_previous = np.zeros(n)
         self.p_increment = np.zeros(n)
+        self.previous_dt = np.zeros(1)  # the last step's Δt, for the viscous warm start
         b = self.bodies
         for k in range(b.count):
             if not b.free[k]:
@@ -389,6 +392,8 @@ class StepSolver:
         B = self.bodies
         T = self.timer
         x, y, u, v = P.x, P.y, P.u, P.v
+        if self.s.implicit:
+            self._viscous_warm_start(dt)
         self.u_old[:] = u
         self.v_old[:] = v
 
@@ -440,6 +445,7 @@ class StepSolver:
         T = self.timer
         x, y, u, v = P.x, P.y, P.u, P.v
         px, py = self.predict(dt)
+        self.previous_dt[0] = dt
         s = self.nl.start
         # held bodies enter the pressure solve with their prescribed velocity, like walls
         self.u_free[:] = self.us
@@ -548,8 +554,8 @@ class StepSolver:
                 pc.assemble_coupling(px, py, self.box, self.nl.start, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.mu,
                                      self.s.mu_base, self.dirichlet, self.s.viscous_theta, P.u, P.v, K.indptr, K.indices,
                                      K.xx, K.xy, K.yy, self.rhs_u, self.rhs_v)
-        self.us[:] = P.u
-        self.vs[:] = P.v
+        self.us += P.u  # the warm start: uⁿ plus the increment ``_viscous_warm_start`` left in us, vs
+        self.vs += P.v
         try:
             if coupled:
                 iterations, _ = self.coupled_solver.solve_pair(G, (K.indptr, K.indices, K.xx, K.xy, K.yy),
@@ -581,6 +587,17 @@ class StepSolver:
                 idx = B.particles[B.start[k]:B.start[k + 1]]
                 self.us[idx] = P.u[idx] + dt * (self.visc_x[idx] / (self.s.reynolds * self.rho[idx]) + self.gx_eff[idx])
                 self.vs[idx] = P.v[idx] + dt * (self.visc_y[idx] / (self.s.reynolds * self.rho[idx]) + self.gy_eff[idx])
+
+    def _viscous_warm_start(self, dt):
+        """Leave in us, vs the last step's predictor increment u*ⁿ⁻¹ − uⁿ⁻¹ scaled by Δtⁿ/Δtⁿ⁻¹ (zero before the
+        first step): the viscous solve then starts from uⁿ plus it, an O(Δt²) guess of u*ⁿ where uⁿ alone is
+        O(Δt) off. Measured on the SDD at D/Δx = 10 (λ_μ = 100, 40 steps): 10.0 iterations per step against
+        12.8 from uⁿ, u* the same to the solve's tolerance (docs/method.md, Implicit viscosity)."""
+        previous = self.previous_dt[0]
+        ratio = dt / previous if previous > 0.0 else 0.0
+        for out, star, now in ((self.us, self.u_free, self.u_old), (self.vs, self.v_free, self.v_old)):
+            np.subtract(star, now, out=out)
+            out *= ratio
 
     # -- near contact (docs/method.md, Near contact) ----------------------------------------------
     def update_contact_geometry(self) -> None:

@@ -13,7 +13,7 @@ from tests.validation.runner import load
 
 # overwritten in every step (or time-step choice, or sample) before they are read
 WORK_ARRAYS = {
-    "xs", "ys", "u_old", "v_old", "us", "vs", "u_free", "v_free", "psi", "chat", "vol", "a_tr", "a_inv", "singular",
+    "xs", "ys", "us", "vs", "psi", "chat", "vol", "a_tr", "a_inv", "singular",
     "rho_star", "psi_star", "kappa", "visc_x", "visc_y", "div", "rhs", "gpx", "gpy", "shift_x", "shift_y", "gx_eff",
     "gy_eff", "rhs_u", "rhs_v", "body_fx", "body_fy", "body_torque", "new_u", "new_v", "new_omega", "pair_gaps",
     "pair_geom", "wall_gaps", "wall_geom", "body_phi", "contact_fx", "contact_fy", "contact_torque", "mat_data",

@@ -158,3 +158,33 @@ def test_implicit_sdd_approaches_the_explicit_one_as_the_step_halves(theta):
     assert gap_v[2] < 2e-3 * abs(ref_v)
     # measured (one thread): v_c 0.863 (θ = 1), 0.926 (θ = ½); y_c 0.894, 0.885
     assert 0.8 <= order_v <= 1.0 and 0.8 <= order_y <= 1.0
+
+
+def test_the_viscous_warm_start_saves_iterations_and_not_accuracy(monkeypatch):
+    """The implicit solve starts from uⁿ plus the last step's predictor increment (``_viscous_warm_start``). Against
+    a start from uⁿ alone (the increment zeroed), 30 steps of the SDD at D/Δx = 8, λ_μ = 100: fewer conjugate-gradient
+    iterations, and the same motion to the solve's tolerance (1e-8)."""
+    from isphcli.simulation import build_setup
+    from isphcli.step import StepSolver
+
+    cfg = load("sdd", numerics__resolution=8, numerics__viscosity_ratio=100, numerics__viscous="implicit",
+               output__particle_frames=False)
+
+    def run_steps():
+        solver = StepSolver(cfg, build_setup(cfg))
+        iterations = []
+        for _ in range(30):
+            solver.advance(solver.time_step())
+            iterations.append(solver.viscous_iterations)
+        return solver, np.mean(iterations[10:])
+
+    warm, warm_iterations = run_steps()
+    with monkeypatch.context() as m:
+        m.setattr(StepSolver, "_viscous_warm_start", lambda self, dt: (self.us.fill(0.0), self.vs.fill(0.0)))
+        cold, cold_iterations = run_steps()
+    B, C = warm.bodies, cold.bodies
+    speed = np.hypot(cold.p.u, cold.p.v).max()
+    print("iterations per step, warm / from uⁿ:", warm_iterations, cold_iterations, "body v", B.v[0], C.v[0])
+    assert warm_iterations < 0.85 * cold_iterations
+    assert abs(B.v[0] - C.v[0]) < 1e-7 * abs(C.v[0]) and abs(B.ref_y[0] - C.ref_y[0]) < 1e-9
+    assert np.hypot(warm.p.u - cold.p.u, warm.p.v - cold.p.v).max() < 1e-6 * speed
