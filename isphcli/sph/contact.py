@@ -268,6 +268,13 @@ def _point_velocity(u, v, omega, b, rx, ry):
 
 
 @njit(cache=True)
+def _wall_normal_speed(u, v, omega, b, rx, ry, nx, ny):
+    """n·(velocity of body b's contact point r = (rx, ry)) against a wall, whose normal velocity is zero."""
+    vx, vy = _point_velocity(u, v, omega, b, rx, ry)
+    return vx * nx + vy * ny
+
+
+@njit(cache=True)
 def _pair_arms(k, i, j, ref_x, ref_y, pair_geom, len_x, len_y, per_x, per_y):
     """Normal n of pair k and the arms from the centres of bodies i and j to its contact point:
     (nx, ny, rix, riy, rjx, rjy)."""
@@ -310,8 +317,7 @@ def lubrication(ref_x, ref_y, box, body_u, body_v, body_omega, mass, inertia, tr
                 rix = wall_geom[i, w_, 2] - ref_x[i]
                 riy = wall_geom[i, w_, 3] - ref_y[i]
                 wi = _inverse_mass(mass[i], inertia[i], translating[i], rotating[i], rix, riy, nx, ny)
-                vix, viy = _point_velocity(body_u, body_v, body_omega, i, rix, riy)
-                w = vix * nx + viy * ny  # the walls' normal velocity is zero
+                w = _wall_normal_speed(body_u, body_v, body_omega, i, rix, riy, nx, ny)
                 impulse = -c * dt * w / (1.0 + c * dt * wi)
                 if impulse != 0.0:
                     active = True
@@ -375,10 +381,8 @@ def keep_apart(ref_x, ref_y, box, old_u, old_v, old_omega, body_u, body_v, body_
                     nx, ny = wall_geom[i, w_, 0], wall_geom[i, w_, 1]
                     rix = wall_geom[i, w_, 2] - ref_x[i]
                     riy = wall_geom[i, w_, 3] - ref_y[i]
-                    vx, vy = _point_velocity(old_u, old_v, old_omega, i, rix, riy)
-                    w_old = vx * nx + vy * ny
-                    vx, vy = _point_velocity(body_u, body_v, body_omega, i, rix, riy)
-                    w_new = vx * nx + vy * ny
+                    w_old = _wall_normal_speed(old_u, old_v, old_omega, i, rix, riy, nx, ny)
+                    w_new = _wall_normal_speed(body_u, body_v, body_omega, i, rix, riy, nx, ny)
                     w_req = _required_normal_speed(wall_gaps[i, w_], floor_gap, w_old, dt)
                     weight = _inverse_mass(mass[i], inertia[i], translating[i], rotating[i], rix, riy, nx, ny)
                     if w_req - w_new > 1e-12 * (abs(w_old) + abs(w_req)) and weight > 0.0:
