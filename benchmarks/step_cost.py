@@ -128,11 +128,10 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
     s, ix = solver.nl.start, solver.nl.index
 
     def geometry_pass():
-        pc.pair_geometry(P.x, P.y, solver.box, s, ix, solver.s.h, solver.colour, C.count, C.neighbour, C.dwr,
-                         solver.psi, solver.chat)
+        C.fill(P.x, P.y, solver.box, s, ix, solver.s.h, solver.colour, solver.psi, solver.chat)
 
     def viscous_pass():
-        pc.viscous_force(P.x, P.y, solver.box, s, C.count, C.neighbour, C.dwr, solver.s.eta2, solver.vol, solver.a_tr, solver.mu,
+        pc.viscous_force(P.x, P.y, solver.box, C.first, C.count, C.neighbour, C.dwr, solver.s.eta2, solver.vol, solver.a_tr, solver.mu,
                          solver.s.mu_base, solver.s.stress_form, P.u, P.v, solver.wall_axis, solver.wall_plane,
                          solver.s.beta_max, solver.visc_x, solver.visc_y)
 

@@ -29,7 +29,7 @@ from .sph import pair_cache as pc
 from .sph import contact, properties, rigid, shifting
 from .sph import integration as integ
 from .sph.kernels import QUINTIC_SUPPORT
-from .sph.linear import CoupledStiffBlockCG, SolverDidNotConverge, StiffBlockPairCG, SymmetricSolver
+from .sph.linear import CoupledStiffBlockCG, Scratch, SolverDidNotConverge, StiffBlockPairCG, SymmetricSolver
 from .sph.neighbors import NeighborList
 
 
@@ -212,7 +212,8 @@ class StepSolver:
         self.visc_x, self.visc_y = f(), f()
         self.mu_base_field = np.full(n, self.s.mu_base)
         self.div, self.rhs, self.gpx, self.gpy = f(), f(), f(), f()
-        self.div_rhs = f()
+        # only the options that use them hold these (8 bytes per particle each)
+        self.div_rhs = f() if self.s.divergence_relaxation > 0.0 else np.zeros(0)
         self.shift_x, self.shift_y = f(), f()
         self.gx_eff, self.gy_eff = f(), f()
         self.rhs_u, self.rhs_v = f(), f()
@@ -226,7 +227,7 @@ class StepSolver:
         self.wall_axis = setup.wall_axis
         self.wall_plane = setup.wall_plane
         self.p_previous = np.zeros(n)
-        self.p_increment = np.zeros(n)
+        self.p_increment = np.zeros(n if self.s.incremental_pressure else 0)
         self.previous_dt = np.zeros(1)  # the last step's Δt, for the viscous warm start
         b = self.bodies
         for k in range(b.count):
@@ -254,23 +255,24 @@ class StepSolver:
         self.contact_steps = np.zeros(1, np.int64)
         self.pairs = pc.PairCache(n)
         self.coupling = pc.CouplingMatrix(n)
-        self._matrix_capacity = 0
-        self._ensure_matrix_capacity()
+        self.mat_data = np.zeros(0)  # the values of the matrices over the pair cache (its indices and row pointers)
 
+        scratch = Scratch()  # the viscous and pressure solves run one after the other: one set of work vectors
         self.pressure_solver = SymmetricSolver(num.pressure_solver.value, num.pressure_tolerance,
-                                               num.pressure_max_iterations, singular=True, name="pressure")
+                                               num.pressure_max_iterations, singular=True, name="pressure",
+                                               scratch=scratch)
         # measured on the SDD at D/Δx = 10: the diagonal preconditioner needs 14–15 iterations at
         # λ_μ = 100 and 1000 against 8 for AMG, but no set-up and a cheaper iteration (15–30 ms against 52)
         if num.viscous_preconditioner == "stiff_block":
             self.viscous_solver = StiffBlockPairCG(num.viscous_tolerance, num.viscous_max_iterations,
-                                                   name="implicit viscous")
+                                                   name="implicit viscous", scratch=scratch)
         else:
             self.viscous_solver = SymmetricSolver(
                 "diagonal_cg" if num.viscous_preconditioner == "diagonal" else "cg", num.viscous_tolerance,
-                num.viscous_max_iterations, singular=False, name="implicit viscous")
+                num.viscous_max_iterations, singular=False, name="implicit viscous", scratch=scratch)
         self.coupled_solver = CoupledStiffBlockCG(num.viscous_tolerance, num.viscous_max_iterations,
                                                   name="implicit viscous (coupled)",
-                                                  stiff=num.viscous_preconditioner == "stiff_block")
+                                                  stiff=num.viscous_preconditioner == "stiff_block", scratch=scratch)
         self.timer = PhaseTimer()
         self.pressure_iterations = 0
         self.pressure_residual = 0.0
@@ -298,40 +300,22 @@ class StepSolver:
                 self.mass[B.particles[B.start[b]:B.start[b + 1]]] /= self.body_volume_ratio[b]
         self.refresh_fields(self.p.x, self.p.y)
 
-    def _ensure_matrix_capacity(self):
-        self.pairs.ensure(self.nl.index.shape[0])
-        if not hasattr(self, "mat_indptr"):
-            self.mat_indptr = np.zeros(self.n + 1, np.int32)
-            self.mat_data = np.zeros(0)
-            self.mat_indices = np.zeros(0, np.int32)
-
-    @staticmethod
-    def _grown(capacity: int, need: int) -> int:
-        """Capacity for ``need`` entries: kept while it suffices, else ``need`` and an eighth more, so that a
-        slowly growing count (the support pairs, a body's band) reallocates rarely. Sized by what the matrices
-        hold rather than by the neighbour list's slots: the support holds about 0.73 of the listed pairs, and the
-        coupling only the rows of a body and its band."""
-        return capacity if need <= capacity else need + need // 8 + 16
-
     def refresh_fields(self, x, y, with_viscous_force=False):
         """ψ, ĉ, V, a_i⁻¹, μ, ρ at the given positions (neighbour list must be valid there); optionally
         the explicit viscous force of the current velocities in the same pass as a_i. Fills the pair cache
         that the step's later passes at these positions use."""
-        self._ensure_matrix_capacity()
         C = self.pairs
-        s = self.nl.start
-        pc.pair_geometry(x, y, self.box, s, self.nl.index, self.s.h, self.colour, C.count, C.neighbour, C.dwr,
-                         self.psi, self.chat)
+        C.fill(x, y, self.box, self.nl.start, self.nl.index, self.s.h, self.colour, self.psi, self.chat)
         np.divide(1.0, self.psi, out=self.vol)
         properties.blend_viscosity(self.chat, self.s.mu_solid, self.s.mu_fluid, self.s.scheme, self.mu)
         if with_viscous_force:
-            pc.correction_tensor_and_viscous_force(x, y, self.box, s, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
+            pc.correction_tensor_and_viscous_force(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
                                                    self.s.by_moment, self.a_inv, self.a_tr, self.singular, self.mu,
                                                    self.s.mu_base, self.s.stress_form, self.p.u, self.p.v,
                                                    self.wall_axis, self.wall_plane, self.s.beta_max, self.visc_x,
                                                    self.visc_y)
         else:
-            pc.correction_tensor(x, y, self.box, s, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.s.by_moment,
+            pc.correction_tensor(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.s.by_moment,
                                  self.a_inv, self.a_tr, self.singular)
         properties.density(self.mass, self.psi,
                            self.p.rest_density, self.chat, self.s.rho_solid, self.s.rho_fluid, self.s.scheme,
@@ -370,15 +354,13 @@ class StepSolver:
     def _build_matrix(self, kappa, x, y):
         """The graph Laplacian of κ over the pair cache, at the positions x, y of the last ``refresh_fields``."""
         C = self.pairs
-        nnz = pc.matrix_row_pointers(C.count, self.mat_indptr)
-        capacity = self._grown(self.mat_data.shape[0], nnz)
+        nnz = C.nnz
+        capacity = pc.grown_capacity(self.mat_data.shape[0], nnz)
         if capacity != self.mat_data.shape[0]:
             self.mat_data = np.zeros(capacity)
-            self.mat_indices = np.zeros(capacity, np.int32)
-        pc.assemble_laplacian_matrix(x, y, self.box, self.nl.start, C.count, C.neighbour,
-                                     C.dwr, self.s.eta2, self.vol, kappa, self.mat_indptr,
-                                     self.mat_data, self.mat_indices)
-        return sp.csr_matrix((self.mat_data[:nnz], self.mat_indices[:nnz], self.mat_indptr), shape=(self.n, self.n))
+        pc.assemble_laplacian_matrix(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, kappa,
+                                     self.mat_data)
+        return sp.csr_matrix((self.mat_data[:nnz], C.neighbour[:nnz], C.indptr), shape=(self.n, self.n))
 
     def _place_bodies(self, ref_x, ref_y, theta, x, y):
         b = self.bodies
@@ -429,7 +411,7 @@ class StepSolver:
                            self.gx_eff, self.gy_eff)
         if self.s.incremental_pressure:
             C = self.pairs
-            pc.gradient(px, py, self.box, self.nl.start, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, P.p,
+            pc.gradient(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, P.p,
                         self.gpx, self.gpy)
             integ.add_pressure_acceleration(self.gpx, self.gpy, self.rho, P.phase, self.gx_eff, self.gy_eff)
 
@@ -449,7 +431,6 @@ class StepSolver:
         x, y, u, v = P.x, P.y, P.u, P.v
         px, py = self.predict(dt)
         self.previous_dt[0] = dt
-        s = self.nl.start
         # held bodies enter the pressure solve with their prescribed velocity, like walls
         self.u_free[:] = self.us
         self.v_free[:] = self.vs
@@ -462,7 +443,7 @@ class StepSolver:
         # Eqs. (22)–(23)
         T.start("pressure_assembly")
         C = self.pairs
-        pc.divergence(px, py, self.box, s, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, self.us, self.vs,
+        pc.divergence(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, self.us, self.vs,
                       self.div)
         integ.update_number_density(self.psi, self.div, dt, self.psi_star)
         properties.density(self.mass, self.psi_star, P.rest_density, self.chat, self.s.rho_solid, self.s.rho_fluid,
@@ -485,16 +466,24 @@ class StepSolver:
             self.gpx -= self.p_previous
             self.p_previous[:] = P.p
             P.p[:] = self.gpx
+        # the hierarchy's set-up is the step's memory peak; W'/r is not needed during it and costs less to recompute
+        # than to hold (docs/method.md, Memory)
+        setting_up = self.pressure_solver.sets_up_for(G)
+        if setting_up:
+            C.release_kernel_gradients()
         try:
             self.pressure_iterations, self.pressure_residual = self.pressure_solver.solve(G, self.rhs, unknown)
         except SolverDidNotConverge as exc:
             raise SimulationUnstable(str(exc)) from None
+        finally:
+            if setting_up:
+                C.restore_kernel_gradients(px, py, self.box, self.s.h)
         if incremental:
             P.p += unknown
 
         # Eq. (25)
         T.start("correction")
-        pc.gradient(px, py, self.box, s, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, unknown, self.gpx, self.gpy)
+        pc.gradient(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, unknown, self.gpx, self.gpy)
         integ.correct_velocity(self.u_free, self.v_free, self.gpx, self.gpy, self.rho_star, P.phase, dt, u, v)
 
         # Eqs. (9)–(12) and the body diagnostics
@@ -545,7 +534,7 @@ class StepSolver:
         if not tau > dt:
             return self.div
         C = self.pairs
-        pc.divergence(px, py, self.box, self.nl.start, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, self.u_old,
+        pc.divergence(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, self.u_old,
                       self.v_old, self.div_rhs)
         np.multiply(self.div_rhs, dt / tau - 1.0, out=self.div_rhs)
         self.div_rhs += self.div
@@ -563,12 +552,12 @@ class StepSolver:
         coupled = False
         if self.s.stress_form:
             C, K = self.pairs, self.coupling
-            K.nnz = pc.coupling_row_pointers(self.nl.start, C.count, C.neighbour, self.mu, self.s.mu_base,
+            K.nnz = pc.coupling_row_pointers(C.first, C.count, C.neighbour, self.mu, self.s.mu_base,
                                              self.dirichlet, K.indptr)
             if K.nnz:
                 coupled = True
-                K.ensure(self._grown(K.capacity, K.nnz))
-                pc.assemble_coupling(px, py, self.box, self.nl.start, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.mu,
+                K.ensure(pc.grown_capacity(K.capacity, K.nnz))
+                pc.assemble_coupling(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.mu,
                                      self.s.mu_base, self.dirichlet, self.s.viscous_theta, P.u, P.v, K.indptr, K.indices,
                                      K.xx, K.xy, K.yy, self.rhs_u, self.rhs_v)
         self.us += P.u  # the warm start: uⁿ plus the increment ``_viscous_warm_start`` left in us, vs
@@ -596,7 +585,7 @@ class StepSolver:
                     np.subtract(star, now, out=w)
                     w *= theta
                     w += now
-            pc.viscous_force(px, py, self.box, self.nl.start, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.a_tr,
+            pc.viscous_force(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.a_tr,
                              self.mu, self.s.mu_base, self.s.stress_form, wu, wv, self.wall_axis,
                              self.wall_plane, self.s.beta_max, self.visc_x, self.visc_y)
             B = self.bodies

@@ -7,6 +7,7 @@ by the body, not by the fluid.)"""
 
 import tracemalloc
 
+import numpy as np
 import pytest
 
 from isphcli.cases.builders import build
@@ -44,3 +45,39 @@ def test_a_step_allocates_nothing_per_particle(viscous):
     # one float64 array over the extra particles would be 8 (n_large − n_small) bytes
     assert abs(peak_large - peak_small) < 0.1 * 8 * (n_large - n_small)
     assert max(kept_small, kept_large) < 4096  # nothing accumulates from step to step
+
+
+def test_the_pressure_set_up_runs_without_the_kernel_gradients(monkeypatch):
+    """The AMG set-up, the step's memory peak, runs with W'/r released: the traced peak of the first pressure solve
+    is lower by about that array (8 bytes per cached pair) than with it held, and the step is bitwise the same."""
+    from isphcli.sph.pair_cache import PairCache
+
+    def first_step(release):
+        if not release:
+            monkeypatch.setattr(PairCache, "release_kernel_gradients", lambda self: None)
+        cfg = load("sdd", numerics__resolution=8, numerics__viscous="implicit", output__particle_frames=False)
+        tracemalloc.start()  # before the solver, so that its arrays are traced too
+        try:
+            solver = StepSolver(cfg, build(cfg))
+            solve = solver.pressure_solver.solve
+            peaks = []
+
+            def traced_solve(*args):
+                tracemalloc.reset_peak()
+                out = solve(*args)
+                peaks.append(tracemalloc.get_traced_memory()[1])
+                return out
+
+            solver.pressure_solver.solve = traced_solve
+            solver.advance(solver.time_step())
+        finally:
+            tracemalloc.stop()
+            monkeypatch.undo()
+        assert solver.pressure_solver.setups == 1
+        return peaks[0], solver.pairs.capacity, solver.p.u.copy(), solver.p.p.copy()
+
+    first_step(release=True)  # compiles every kernel of both paths outside the comparison
+    held_peak, capacity, u_held, p_held = first_step(release=False)
+    freed_peak, _, u_freed, p_freed = first_step(release=True)
+    assert np.array_equal(u_held, u_freed) and np.array_equal(p_held, p_freed)
+    assert held_peak - freed_peak > 0.8 * 8 * capacity

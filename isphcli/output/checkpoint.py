@@ -195,8 +195,7 @@ def save_checkpoint(solver, t: float, step: int, record: RunRecord, path: str | 
         "loop": loop_meta,
         "scalars": {
             "solver": {k: v for k, v in vars(solver).items()
-                       if k in ("pressure_iterations", "pressure_residual", "viscous_iterations", "singular_count",
-                                "_matrix_capacity")},
+                       if k in ("pressure_iterations", "pressure_residual", "viscous_iterations", "singular_count")},
             "nl": {"builds": solver.nl.builds},
         },
         "record": {"body_names": list(record.body_names), "attrs": record.attrs, "status": record.status,

@@ -205,6 +205,20 @@ def _amg_pcg(data, indices, indptr, b, x, r, z, p, q, tol, bnorm, max_iter,
     return it, math.sqrt(_dot(r, r)) / bnorm
 
 
+class Scratch:
+    """Work vectors for solvers that run one after another and keep nothing in them between solves (the viscous
+    predictor's conjugate gradients, then the pressure solve's): each ``rows(k, n)`` is a view of one buffer, sized
+    by the largest request (allocated once, at the first step)."""
+
+    def __init__(self):
+        self._buffer = np.zeros((0, 0))
+
+    def rows(self, k: int, n: int) -> np.ndarray:
+        if self._buffer.shape[0] < k or self._buffer.shape[1] != n:
+            self._buffer = np.empty((max(k, self._buffer.shape[0] if self._buffer.shape[1] == n else 0), n))
+        return self._buffer[:k]
+
+
 class SymmetricSolver:
     """Solves A x = b for a symmetric positive (semi-)definite CSR matrix, warm-started.
 
@@ -213,7 +227,7 @@ class SymmetricSolver:
     """
 
     def __init__(self, method: str, tol: float, max_iter: int, singular: bool, name: str,
-                 filter_theta: float = 0.2):
+                 filter_theta: float = 0.2, scratch: Scratch | None = None):
         if method not in ("cg", "diagonal_cg", "jacobi"):
             raise ValueError(f"unknown solver {method!r}; allowed: cg, diagonal_cg, jacobi")
         self.method = method
@@ -229,10 +243,13 @@ class SymmetricSolver:
         self.last_iterations = 0
         self.last_residual = 0.0
         self._tmp = None
-        self._projected = None
-        self._start = None
         self._resid = None
-        self._work = None
+        self._scratch = scratch if scratch is not None else Scratch()
+
+    def _vectors(self, n: int) -> np.ndarray:
+        """Six work vectors: the conjugate gradients' r, z, p, q, the warm start kept for a retry, the projected
+        right side."""
+        return self._scratch.rows(6, n)
 
     def checkpoint_state(self) -> tuple[dict, dict]:
         """What a restarted run needs to continue bit for bit: its counters (JSON scalars) and the kept AMG
@@ -249,6 +266,10 @@ class SymmetricSolver:
         self.full_matrix_fallbacks = scalars.get("full_matrix_fallbacks", 0)
         self.last_iterations = scalars["last_iterations"]
         self.last_residual = scalars["last_residual"]
+
+    def sets_up_for(self, A: sp.csr_matrix) -> bool:
+        """Whether the next ``solve`` with A starts by building an AMG hierarchy (the step's memory peak)."""
+        return self.method == "cg" and not self._has_cycle_for(A)
 
     def _has_cycle_for(self, A: sp.csr_matrix) -> bool:
         return self._cycle is not None and int(self._cycle.sizes[0]) == A.shape[0]
@@ -290,9 +311,7 @@ class SymmetricSolver:
     def solve(self, A: sp.csr_matrix, b: np.ndarray, x: np.ndarray) -> tuple[int, float]:
         """Overwrites x (the warm start) with the solution; returns (iterations, relative residual)."""
         if self.singular:
-            if self._projected is None or self._projected.shape != b.shape:
-                self._projected = np.empty_like(b)
-            b = np.subtract(b, b.mean(), out=self._projected)
+            b = np.subtract(b, b.mean(), out=self._vectors(b.shape[0])[5])
         bnorm = float(np.linalg.norm(b))
         if bnorm == 0.0 or not math.isfinite(bnorm):
             if not math.isfinite(bnorm):
@@ -333,10 +352,7 @@ class SymmetricSolver:
                        self.max_iter, 10, self.singular)
 
     def _solve_diagonal_cg(self, A, b, x, bnorm):
-        n = b.shape[0]
-        if self._work is None or self._work.shape[1] != n:
-            self._work = np.empty((4, n))
-        w = self._work
+        w = self._vectors(b.shape[0])
         return _diagonal_pcg(A.data, unsigned(A.indices), unsigned(A.indptr), b, x, w[0], w[1], w[2], w[3], self.tol, bnorm,
                              self.max_iter)
 
@@ -351,9 +367,7 @@ class SymmetricSolver:
         count is known), so that a bad preconditioner costs tens of iterations rather than the whole cap."""
         usual = self._iterations_after_setup
         quick = min(self.max_iter, 200 if usual is None else max(50, 4 * usual))
-        if self._start is None or self._start.shape != x.shape:
-            self._start = np.empty_like(x)
-        start = self._start
+        start = self._vectors(x.shape[0])[4]
         start[:] = x
         fresh = not self._has_cycle_for(A)
         its, rel = self._pcg(A, b, x, bnorm, force_setup=False, max_iter=quick)
@@ -378,10 +392,7 @@ class SymmetricSolver:
 
     def _pcg(self, A, b, x, bnorm, force_setup, max_iter, filtered=True):
         cycle = self._preconditioner(A, force_setup, filtered)
-        n = b.shape[0]
-        if self._work is None or self._work.shape[1] != n:
-            self._work = np.empty((4, n))
-        w = self._work
+        w = self._vectors(b.shape[0])
         return _amg_pcg(A.data, unsigned(A.indices), unsigned(A.indptr), b, x, w[0], w[1], w[2], w[3], self.tol, bnorm, max_iter,
                         *cycle.kernel_arguments())
 
@@ -584,7 +595,8 @@ class StiffBlockPairCG:
     thousand rows). The result does not depend on the thread count: dot products are summed in fixed chunks.
     """
 
-    def __init__(self, tol: float, max_iter: int, name: str, stiff_relative: float = 4.0):
+    def __init__(self, tol: float, max_iter: int, name: str, stiff_relative: float = 4.0,
+                 scratch: Scratch | None = None):
         self.tol = tol
         self.max_iter = max_iter
         self.name = name
@@ -594,7 +606,7 @@ class StiffBlockPairCG:
         self.stiff_count = 0
         self.last_iterations = 0
         self.last_residual = 0.0
-        self._work = None
+        self._scratch = scratch if scratch is not None else Scratch()
         self._mark = None
         self._ratio = None
         self._position = None
@@ -633,9 +645,7 @@ class StiffBlockPairCG:
         norms = (float(np.linalg.norm(b_a)), float(np.linalg.norm(b_b)))
         if not all(math.isfinite(v) for v in norms):
             raise SolverDidNotConverge(f"{self.name} solve: right-hand side is not finite")
-        if self._work is None or self._work.shape[1] != n:
-            self._work = np.empty((8, n))
-        r_a, r_b, z_a, z_b, p_a, p_b, q_a, q_b = self._work
+        r_a, r_b, z_a, z_b, p_a, p_b, q_a, q_b = self._scratch.rows(8, n)
         rows, lu = self._factorise(A)
         data, indices, indptr = A.data, unsigned(A.indices), unsigned(A.indptr)
 
@@ -845,8 +855,9 @@ class CoupledStiffBlockCG(StiffBlockPairCG):
     the count after the last factorisation, and when the system's size changes; the checkpoint keeps the
     block's entries, so that a restarted run refactorises exactly the same block."""
 
-    def __init__(self, tol: float, max_iter: int, name: str, stiff: bool = True, stiff_relative: float = 4.0):
-        super().__init__(tol, max_iter, name, stiff_relative)
+    def __init__(self, tol: float, max_iter: int, name: str, stiff: bool = True, stiff_relative: float = 4.0,
+                 scratch: Scratch | None = None):
+        super().__init__(tol, max_iter, name, stiff_relative, scratch)
         self.stiff = stiff
         self.method = "coupled_stiff_block_cg" if stiff else "coupled_block_diagonal_cg"
         self._rows = None
@@ -939,9 +950,7 @@ class CoupledStiffBlockCG(StiffBlockPairCG):
             x_b[:] = 0.0
             self.last_iterations, self.last_residual = 0, 0.0
             return 0, 0.0
-        if self._work is None or self._work.shape[1] != n:
-            self._work = np.empty((8, n))
-        r_a, r_b, z_a, z_b, p_a, p_b, q_a, q_b = self._work
+        r_a, r_b, z_a, z_b, p_a, p_b, q_a, q_b = self._scratch.rows(8, n)
         rows, lu = self._factorise(A, coupling)
         data, indices, indptr = A.data, unsigned(A.indices), unsigned(A.indptr)
         c_ptr, c_idx, cxx, cxy, cyy = coupling

@@ -96,30 +96,47 @@ def v_cycle(a_data, a_indices, a_indptr, a_row0, p_data, p_indices, p_indptr, p_
         out[i] = x[i]
 
 
-def _flatten(matrices, column_offsets):
-    """CSR blocks concatenated with global indices (uint32): data, indices (+ the block's column offset),
-    indptr (+ the block's start in data), and each block's start in indptr."""
-    mats = [sp.csr_matrix(m) for m in matrices]
-    row0 = np.zeros(max(len(mats), 1), np.int64)
-    data, indices, indptr = [], [], []
+def _flatten(levels, name, column_offsets):
+    """The CSR matrices ``level.<name>`` of the levels concatenated with global indices (uint32): data, indices
+    (+ the block's column offset), indptr (+ the block's start in data), and each block's start in indptr. Each
+    level's matrix (and its smoothers, which hold it) is released from the hierarchy once copied, so that the copy
+    holds at most one level twice: the hierarchy is consumed."""
+    rows = sum(getattr(lvl, name).shape[0] + 1 for lvl in levels)
+    nnz = sum(getattr(lvl, name).nnz for lvl in levels)
+    if max(nnz, rows) >= 2 ** 32:
+        raise ValueError("hierarchy too large for 32-bit indices")
+    if not levels:
+        return np.zeros(1), np.zeros(1, np.uint32), np.zeros(1, np.uint32), np.zeros(1, np.int64)
+    data = np.empty(nnz)
+    indices = np.empty(nnz, np.uint32)
+    indptr = np.empty(rows, np.uint32)
+    row0 = np.zeros(len(levels), np.int64)
     r = z = 0
-    for k, m in enumerate(mats):
+    for k, lvl in enumerate(levels):
+        m = sp.csr_matrix(getattr(lvl, name))
+        setattr(lvl, name, None)
+        for smoother in ("presmoother", "postsmoother"):
+            if name == "A" and hasattr(lvl, smoother):
+                delattr(lvl, smoother)
         m.sort_indices()
+        if int(m.indices.max(initial=0)) + int(column_offsets[k]) >= 2 ** 32:
+            raise ValueError("hierarchy too large for 32-bit indices")
         row0[k] = r
-        data.append(m.data.astype(np.float64))
-        indices.append(m.indices.astype(np.int64) + int(column_offsets[k]))
-        indptr.append(m.indptr.astype(np.int64) + z)
+        data[z:z + m.nnz] = m.data
+        indices[z:z + m.nnz] = m.indices
+        indices[z:z + m.nnz] += np.uint32(column_offsets[k])
+        indptr[r:r + m.shape[0] + 1] = m.indptr
+        indptr[r:r + m.shape[0] + 1] += np.uint32(z)
         r += m.shape[0] + 1
         z += m.nnz
-    if max(z, int(max((i.max() for i in indices if i.size), default=0))) >= 2 ** 32:
-        raise ValueError("hierarchy too large for 32-bit indices")
-    cat = (lambda parts, dtype: np.concatenate(parts).astype(dtype) if parts else np.zeros(1, dtype))
-    return cat(data, np.float64), cat(indices, np.uint32), cat(indptr, np.uint32), row0
+        del m
+    return data, indices, indptr, row0
 
 
 class VCycle:
     """``apply(r, out)``: the V-cycle of a pyamg hierarchy (Gauss–Seidel forward/backward smoothing and a
-    pseudo-inverse coarse solve, as built by ``SymmetricSolver``), allocation-free after construction."""
+    pseudo-inverse coarse solve, as built by ``SymmetricSolver``), allocation-free after construction. It consumes
+    the hierarchy: each level's matrices are released as they are copied."""
 
     def __init__(self, hierarchy):
         from scipy.linalg import pinv
@@ -127,11 +144,11 @@ class VCycle:
         levels = hierarchy.levels
         self.sizes = np.array([lvl.A.shape[0] for lvl in levels], np.int64)
         self.vec0 = np.concatenate(([0], np.cumsum(self.sizes)[:-1])).astype(np.int64)
-        fine = levels[:-1]
-        self._a = _flatten([lvl.A for lvl in fine], self.vec0[:len(fine)])
-        self._p = _flatten([lvl.P for lvl in fine], self.vec0[1:len(fine) + 1])
-        self._r = _flatten([lvl.R for lvl in fine], self.vec0[:len(fine)])
         self.coarse_inverse = np.ascontiguousarray(pinv(levels[-1].A.toarray()), dtype=np.float64)
+        fine = levels[:-1]
+        self._r = _flatten(fine, "R", self.vec0[:len(fine)])
+        self._p = _flatten(fine, "P", self.vec0[1:len(fine) + 1])
+        self._a = _flatten(fine, "A", self.vec0[:len(fine)])
         total = int(self.sizes.sum())
         self._x = np.zeros(total)
         self._b = np.zeros(total)

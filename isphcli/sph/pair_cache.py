@@ -4,10 +4,12 @@ and reused by each later pass.
 
 The pair passes of ``operators`` spend most of their time evaluating r, W'(r) and the Laplacian factor
 of Eq. (15) (the gathers themselves are a tenth of it), and a Verlet list with a skin holds about a
-fifth more pairs than the support. ``pair_geometry`` keeps, row by row in the slots of the neighbour
-list, only the pairs with 0 < r < 3h, with W'(r)/r and F_ij; it computes ψ and ĉ in the same pass.
-The functions below are the operators of ``operators`` over that cache: same sums in the same order,
-so they agree with the direct forms to round-off (tests/sph/test_pair_cache.py).
+third more pairs than the support. ``PairCache.fill`` keeps only the pairs with 0 < r < 3h, packed row by row,
+with W'(r)/r, and computes ψ and ĉ in the same pass. Each row starts with a slot for the diagonal, so that the
+cache's neighbour indices and row pointers are also the column indices and row pointers of the step's Laplacian
+matrices, which then hold only their values. The functions below are the operators of ``operators`` over that
+cache: same sums in the same order, so they agree with the direct forms to round-off
+(tests/sph/test_pair_cache.py).
 """
 
 from __future__ import annotations
@@ -22,25 +24,59 @@ from .neighbors import minimum_image
 from .operators import DIM, ETA2_FACTOR, _store_inverse, harmonic_mean, viscous_pair, wall_extrapolation
 
 
+def grown_capacity(capacity: int, need: int) -> int:
+    """Capacity for ``need`` entries: kept while it suffices, else ``need`` and an eighth more, so that a slowly
+    growing count (the support pairs, a body's band) reallocates rarely."""
+    return capacity if need <= capacity else need + need // 8 + 16
+
+
 class PairCache:
-    """Per-pair arrays sized like the neighbour list's index (regrown with it, never inside a step
-    otherwise)."""
+    """The support's pairs, packed: row i holds a diagonal slot at ``indptr[i]`` (neighbour i, W'/r = 0, never
+    visited by the pair passes) and its ``count[i]`` pairs from ``first[i] = indptr[i] + 1``. The pair passes
+    take (``first``, ``count``, ``neighbour``, ``dwr``); a matrix over the pairs is
+    (values, ``neighbour[:nnz]``, ``indptr``). Regrown, an eighth above need, only when the support holds more
+    pairs than ever before (never otherwise inside a step)."""
 
     def __init__(self, n: int):
-        self.count = np.zeros(n, np.int64)
+        self.count = np.zeros(n, np.int32)
+        self.first = np.zeros(n, np.int32)
+        self.indptr = np.zeros(n + 1, np.int32)
         self.capacity = 0
         self.neighbour = np.zeros(0, np.int32)
         self.dwr = np.zeros(0)
 
-    def ensure(self, capacity: int) -> None:
-        if capacity > self.capacity:
-            self.capacity = capacity
-            self.neighbour = np.zeros(capacity, np.int32)
-            self.dwr = np.zeros(capacity)
+    @property
+    def nnz(self) -> int:
+        """Entries of a matrix over the pairs: the diagonals and the pairs."""
+        return int(self.indptr[-1])
 
     @property
     def pairs(self) -> int:
         return int(self.count.sum())
+
+    def release_kernel_gradients(self) -> None:
+        """Free W'(r)/r (two thirds of the cache) while something that needs no pair pass takes much memory: the
+        pressure solve's AMG set-up, the step's peak. ``restore_kernel_gradients`` computes it again."""
+        self.dwr = np.zeros(0)
+
+    def restore_kernel_gradients(self, x, y, box, h) -> None:
+        """W'(r)/r again at the positions of the last ``fill``, bitwise as ``fill`` computed it."""
+        if self.dwr.shape[0] != self.capacity:
+            self.dwr = np.zeros(self.capacity)
+            kernel_gradients(x, y, box, self.first, self.count, self.neighbour, h, self.dwr)
+
+    def fill(self, x, y, box, start, index, h, colour, psi, colour_smoothed) -> None:
+        """Cache the support's pairs of the neighbour list (``start``, ``index``) at x, y, with ψ and ĉ
+        (``pair_geometry``)."""
+        nnz = support_row_pointers(x, y, box, start, index, h, self.count, self.first, self.indptr)
+        if nnz >= 2 ** 31:
+            raise ValueError(f"{nnz} matrix entries exceed the 32-bit row pointers of the pair cache")
+        capacity = grown_capacity(self.capacity, nnz)
+        if capacity != self.capacity:
+            self.capacity = capacity
+            self.neighbour = np.zeros(capacity, np.int32)
+            self.dwr = np.zeros(capacity)
+        pair_geometry(x, y, box, start, index, h, colour, self.first, self.neighbour, self.dwr, psi, colour_smoothed)
 
 
 @njit(cache=True, inline="always")
@@ -49,11 +85,44 @@ def _displacement(x, y, i, j, len_x, len_y, per_x, per_y):
 
 
 @njit(cache=True, parallel=True)
-def pair_geometry(x, y, box, start, index, h, colour, count, neighbour, dwr, psi, colour_smoothed):
-    """Cache the pairs with 0 < r < 3h with W'(r)/r; ψ_i = Σ_j W_ij with the self term and the
-    Shepard-normalised colour ĉ_i (Eq. 6) from the same pass. The Laplacian factor F_ij of Eq. (15) is not
-    stored: ``laplacian_factor`` gives it from W'(r)/r and r² in the passes that need it, which read r anyway
-    (storing it took 8 bytes per slot of the neighbour list, about 300 bytes per particle)."""
+def support_row_pointers(x, y, box, start, index, h, count, first, indptr):
+    """The number of listed pairs with 0 < r < 3h in each row, and the packed rows' pointers (a diagonal slot,
+    then the pairs); returns the entries of a matrix over them. The test is ``pair_geometry``'s, on the same r."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    r_support = QUINTIC_SUPPORT * h
+    n = x.shape[0]
+    for i in prange(n):
+        c = 0
+        for k in range(start[i], start[i + 1]):
+            dx, dy = _displacement(x, y, i, index[k], len_x, len_y, per_x, per_y)
+            r = math.sqrt(dx * dx + dy * dy)
+            if r > 0.0 and r < r_support:
+                c += 1
+        count[i] = c
+    indptr[0] = 0
+    for i in range(n):
+        first[i] = indptr[i] + 1
+        indptr[i + 1] = indptr[i] + 1 + count[i]
+    return indptr[n]
+
+
+@njit(cache=True, parallel=True)
+def kernel_gradients(x, y, box, first, count, neighbour, h, dwr):
+    """W'(r)/r of the cached pairs, with ``pair_geometry``'s arithmetic."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        for k in range(first[i], first[i] + count[i]):
+            dx, dy = _displacement(x, y, i, neighbour[k], len_x, len_y, per_x, per_y)
+            r = math.sqrt(dx * dx + dy * dy)
+            dwr[k] = quintic_dwdr(r, h) / r
+
+
+@njit(cache=True, parallel=True)
+def pair_geometry(x, y, box, start, index, h, colour, first, neighbour, dwr, psi, colour_smoothed):
+    """Cache the pairs with 0 < r < 3h with W'(r)/r in the rows of ``support_row_pointers``; ψ_i = Σ_j W_ij with
+    the self term and the Shepard-normalised colour ĉ_i (Eq. 6) from the same pass. The Laplacian factor F_ij of
+    Eq. (15) is not stored: ``laplacian_factor`` gives it from W'(r)/r and r² in the passes that need it, which
+    read r anyway."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
     w0 = quintic_w(0.0, h)
     c0 = cubic_w(0.0, h)
@@ -62,7 +131,9 @@ def pair_geometry(x, y, box, start, index, h, colour, count, neighbour, dwr, psi
         s = w0
         num = colour[i] * c0
         den = c0
-        w = start[i]
+        w = first[i]
+        neighbour[w - 1] = i
+        dwr[w - 1] = 0.0
         for k in range(start[i], start[i + 1]):
             j = index[k]
             dx, dy = _displacement(x, y, i, j, len_x, len_y, per_x, per_y)
@@ -77,7 +148,6 @@ def pair_geometry(x, y, box, start, index, h, colour, count, neighbour, dwr, psi
                 neighbour[w] = j
                 dwr[w] = dw / r
                 w += 1
-        count[i] = w - start[i]
         psi[i] = s
         colour_smoothed[i] = num / den
 
@@ -223,42 +293,29 @@ def divergence(x, y, box, start, count, neighbour, dwr, volume, a_inv, u, v, div
         div[i] = bxx * a_inv[i, 0] + bxy * a_inv[i, 1] + byx * a_inv[i, 1] + byy * a_inv[i, 2]
 
 
-@njit(cache=True)
-def matrix_row_pointers(count, indptr):
-    """Row pointers of the compact matrix: the diagonal plus one entry per cached pair."""
-    indptr[0] = 0
-    for i in range(count.shape[0]):
-        indptr[i + 1] = indptr[i] + 1 + count[i]
-    return indptr[count.shape[0]]
-
-
 @njit(cache=True, parallel=True)
-def assemble_laplacian_matrix(x, y, box, start, count, neighbour, dwr, eta2, volume, kappa, indptr, data, indices):
-    """The Laplacian matrix (Eqs. 15, 16, symmetric form; its direct form is tests/sph/direct_operators.py) over the cache, without the
-    skin's zero entries; ``indptr`` from ``matrix_row_pointers``."""
+def assemble_laplacian_matrix(x, y, box, first, count, neighbour, dwr, eta2, volume, kappa, data):
+    """The values of the Laplacian matrix (Eqs. 15, 16, symmetric form; its direct form is
+    tests/sph/direct_operators.py) over the cache, in the cache's packed rows: the matrix is
+    (data, ``PairCache.neighbour``, ``PairCache.indptr``), the diagonal first in each row and no skin entries."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
     for i in prange(count.shape[0]):
-        row = indptr[i]
-        indices[row] = i
         diag = 0.0
-        pos = row + 1
-        for k in range(start[i], start[i] + count[i]):
+        for k in range(first[i], first[i] + count[i]):
             j = neighbour[k]
             dx, dy = _displacement(x, y, i, j, len_x, len_y, per_x, per_y)
             lap_k = laplacian_factor(dwr[k], dx * dx + dy * dy, eta2)
             kij = -volume[i] * volume[j] * harmonic_mean(kappa[i], kappa[j]) * lap_k
-            indices[pos] = j
-            data[pos] = -kij
+            data[k] = -kij
             diag += kij
-            pos += 1
-        data[row] = diag
+        data[first[i] - 1] = diag
 
 
 class CouplingMatrix:
     """The excess-viscosity part of the implicit stress-form viscous operator: per pair a 2×2 block
     B_ij = θ K_ij e_ij e_ijᵀ with K_ij = −(d + 2) V_i V_j (μ_ij − μ_b) F_ij ≥ 0, stored as CSR (diagonal first
     in each row) in three arrays for the xx, xy and yy entries. Only rows with an excess pair (a body and the
-    band around it) hold entries. Sized like the pair cache (regrown with it, never inside a step otherwise)."""
+    band around it) hold entries. Sized by its entries (``grown_capacity``; regrown only when they outgrow it)."""
 
     def __init__(self, n: int):
         self.indptr = np.zeros(n + 1, np.int32)

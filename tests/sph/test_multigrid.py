@@ -26,14 +26,16 @@ def test_compiled_v_cycle_equals_pyamg_and_is_symmetric(n):
     A = _graph_laplacian(n)
     solver = SymmetricSolver("cg", 1e-8, 500, singular=True, name="test")
     hierarchy = solver.amg_hierarchy(A)
-    cycle = VCycle(hierarchy)
-    stored = VCycle.from_state_arrays(cycle.state_arrays())  # what a checkpoint keeps: the same cycle
-    assert len(cycle.sizes) == len(hierarchy.levels) and (n > 10) == (len(hierarchy.levels) > 1)
     rng = np.random.default_rng(0)
     u, v = rng.standard_normal((2, n * n))
     u -= u.mean()
     v -= v.mean()
     expected = hierarchy.aspreconditioner(cycle="V") @ u
+    levels = len(hierarchy.levels)
+    cycle = VCycle(hierarchy)  # consumes the hierarchy
+    assert all(lvl.A is None and lvl.P is None and lvl.R is None for lvl in hierarchy.levels[:-1])
+    stored = VCycle.from_state_arrays(cycle.state_arrays())  # what a checkpoint keeps: the same cycle
+    assert len(cycle.sizes) == levels and (n > 10) == (levels > 1)
     got = cycle.apply(u, np.empty_like(u))
     assert np.linalg.norm(got - expected) <= 1e-13 * np.linalg.norm(expected)
     mv = cycle.apply(v, np.empty_like(v))

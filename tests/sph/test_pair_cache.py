@@ -34,12 +34,21 @@ def test_cached_operators_match_the_direct_forms(make_lattice, make_neighbours, 
     psi, chat = np.empty(N), np.empty(N)
     op.number_density_and_colour(x, y, box, nl.start, nl.index, h, colour, psi, chat)
     cache = pc.PairCache(N)
-    cache.ensure(nl.index.shape[0])
     psi_c, chat_c = np.empty(N), np.empty(N)
-    pc.pair_geometry(x, y, box, nl.start, nl.index, h, colour, cache.count, cache.neighbour, cache.dwr,
-                     psi_c, chat_c)
+    cache.fill(x, y, box, nl.start, nl.index, h, colour, psi_c, chat_c)
     assert _close(psi_c, psi) and _close(chat_c, chat)
     assert 0 < cache.pairs < nl.pairs  # the skin's pairs are gone
+    # packed rows, each a diagonal slot and then its pairs; the capacity is the entries and an eighth
+    assert cache.nnz == cache.pairs + N and cache.nnz <= cache.capacity <= cache.nnz + cache.nnz // 8 + 16
+    assert np.array_equal(cache.first, cache.indptr[:-1] + 1)
+    assert np.array_equal(cache.neighbour[cache.indptr[:-1]], np.arange(N))
+    for i in (0, N // 2, N - 1):
+        listed = nl.index[nl.start[i]:nl.start[i + 1]]
+        cached = cache.neighbour[cache.first[i]:cache.first[i] + cache.count[i]]
+        assert set(cached) <= set(listed) and i not in set(cached)
+        if not periodic:
+            r = np.hypot(x[listed] - x[i], y[listed] - y[i])
+            assert list(cached) == list(listed[(r > 0) & (r < 3 * h)])  # the list's order kept
     vol = 1.0 / psi
     eta2 = pc.eta_squared(h)
 
@@ -49,7 +58,7 @@ def test_cached_operators_match_the_direct_forms(make_lattice, make_neighbours, 
     a_inv, tr, sing = np.empty((N, 3)), np.empty(N), np.zeros(N, np.bool_)
     direct(op.correction_tensor, vol, by_moment, a_inv, tr, sing)
     a_inv_c, tr_c, sing_c = np.empty((N, 3)), np.empty(N), np.zeros(N, np.bool_)
-    C = (nl.start, cache.count, cache.neighbour)
+    C = (cache.first, cache.count, cache.neighbour)
     pc.correction_tensor(x, y, box, *C, cache.dwr, eta2, vol, by_moment, a_inv_c, tr_c, sing_c)
     assert _close(a_inv_c, a_inv) and _close(tr_c, tr) and np.array_equal(sing_c, sing)
 
@@ -76,12 +85,27 @@ def test_cached_operators_match_the_direct_forms(make_lattice, make_neighbours, 
     data, indices, indptr = np.empty(nnz), np.empty(nnz, np.int32), np.empty(N + 1, np.int32)
     direct(oracle.assemble_laplacian_matrix, vol, mu, data, indices, indptr)
     G = sp.csr_matrix((data, indices, indptr), shape=(N, N))
-    indptr_c = np.empty(N + 1, np.int32)
-    nnz_c = pc.matrix_row_pointers(cache.count, indptr_c)
-    assert nnz_c == cache.pairs + N
-    data_c, indices_c = np.empty(nnz_c), np.empty(nnz_c, np.int32)
-    pc.assemble_laplacian_matrix(x, y, box, nl.start, cache.count, cache.neighbour, cache.dwr, eta2, vol, mu,
-                                 indptr_c, data_c, indices_c)
+    data_c = np.empty(cache.nnz)
+    pc.assemble_laplacian_matrix(x, y, box, cache.first, cache.count, cache.neighbour, cache.dwr, eta2, vol, mu, data_c)
+    indptr_c, indices_c = cache.indptr, cache.neighbour[:cache.nnz]
     G_c = sp.csr_matrix((data_c, indices_c, indptr_c), shape=(N, N))
     assert abs(G_c - G).max() <= 1e-12 * abs(G).max()
     assert np.all(data_c[indptr_c[:-1]] == G_c.diagonal())  # the diagonal stays first in each row
+
+
+def test_kernel_gradients_are_recomputed_bitwise_after_release(make_lattice, make_neighbours):
+    n = 20
+    dx = 1.0 / n
+    h = 1.2 * dx
+    x, y = make_lattice(n, dx, jitter=0.3, periodic=True, seed=7)
+    box, nl = make_neighbours(x, y, h, 1.0, periodic=True, skin=0.4)
+    N = x.size
+    cache = pc.PairCache(N)
+    cache.fill(x, y, box, nl.start, nl.index, h, np.zeros(N), np.empty(N), np.empty(N))
+    kept = cache.dwr.copy()
+    cache.release_kernel_gradients()
+    assert cache.dwr.size == 0
+    cache.restore_kernel_gradients(x, y, box, h)
+    assert cache.dwr.shape == kept.shape
+    used = np.concatenate([np.arange(f, f + c) for f, c in zip(cache.first, cache.count)])
+    assert np.array_equal(cache.dwr[used], kept[used]) and np.all(cache.dwr[cache.indptr[:-1]] == 0.0)
