@@ -286,7 +286,9 @@ class SymmetricSolver:
             fd, fi, fp = filtered_matrix(A.data, A.indices, A.indptr, self.filter_theta)
             F = sp.csr_matrix((fd, fi, fp), shape=A.shape)
         else:
-            F = A
+            # a copy: pyamg and the V-cycle sort the hierarchy's matrices in place, and the step's matrices share
+            # their index arrays with the pair cache (pair_cache.PairCache)
+            F = A.copy()
         kw = dict(symmetry="hermitian", max_coarse=200, keep=False,
                   presmoother=("gauss_seidel", {"sweep": "forward"}),
                   postsmoother=("gauss_seidel", {"sweep": "backward"}))

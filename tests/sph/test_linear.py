@@ -141,3 +141,17 @@ def test_amg_cg_falls_back_to_the_full_matrix_when_the_filtered_hierarchy_fails(
     exact = spla.lsqr(A, b, atol=1e-14, btol=1e-14, iter_lim=100000)[0]
     exact -= exact.mean()
     assert np.max(abs(x - exact)) <= 1e-6 * np.max(abs(exact))
+
+
+@pytest.mark.parametrize("filtered", [True, False])
+def test_amg_set_up_leaves_the_matrix_s_arrays_as_they_were(filtered):
+    """The step's matrices share their column indices with the pair cache (diagonal first, then the neighbours in
+    the cache's order), so building a hierarchy and its V-cycle must not sort them in place."""
+    from isphcli.sph.multigrid import VCycle
+
+    A, _ = _viscous_like_matrix(40, 100.0)
+    assert not A.has_sorted_indices
+    indices, data, indptr = A.indices.copy(), A.data.copy(), A.indptr.copy()
+    solver = SymmetricSolver("cg", 1e-8, 200, singular=False, name="test")
+    VCycle(solver.amg_hierarchy(A, filtered=filtered))
+    assert np.array_equal(A.indices, indices) and np.array_equal(A.data, data) and np.array_equal(A.indptr, indptr)
