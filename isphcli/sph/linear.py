@@ -289,7 +289,12 @@ class SymmetricSolver:
             # a copy: pyamg and the V-cycle sort the hierarchy's matrices in place, and the step's matrices share
             # their index arrays with the pair cache (pair_cache.PairCache)
             F = A.copy()
+        # The finest level's strength of connection is the matrix itself (sorted, as pyamg's own measure would
+        # leave it): with θ = 0 the symmetric measure keeps every entry, so the aggregates are the same, and its
+        # copy of the matrix, the largest transient of the set-up, is not made (docs/method.md, Memory).
+        F.sort_indices()
         kw = dict(symmetry="hermitian", max_coarse=200, keep=False,
+                  strength=[("predefined", {"C": F})] + ["symmetric"] * 9,
                   presmoother=("gauss_seidel", {"sweep": "forward"}),
                   postsmoother=("gauss_seidel", {"sweep": "backward"}))
         if self.singular:
