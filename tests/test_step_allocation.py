@@ -81,3 +81,17 @@ def test_the_pressure_set_up_runs_without_the_kernel_gradients(monkeypatch):
     freed_peak, _, u_freed, p_freed = first_step(release=True)
     assert np.array_equal(u_held, u_freed) and np.array_equal(p_held, p_freed)
     assert held_peak - freed_peak > 0.8 * 8 * capacity
+
+
+def test_the_step_matrices_hold_values_only_and_the_pair_cache_the_support():
+    """The pair cache is packed to the support (an eighth of headroom at most) and the step's matrices take their
+    column indices and row pointers from it (docs/method.md, Memory)."""
+    cfg = load("sdd", numerics__resolution=8, numerics__viscous="implicit", output__particle_frames=False)
+    solver = StepSolver(cfg, build(cfg))
+    solver.advance(solver.time_step())
+    C = solver.pairs
+    assert C.nnz == C.pairs + solver.n <= C.capacity <= C.nnz + C.nnz // 8 + 16
+    assert C.capacity < 0.9 * (solver.nl.pairs + solver.n)  # the skin's pairs are not held
+    G = solver._build_matrix(solver.kappa, solver.xs, solver.ys)
+    assert np.shares_memory(G.indices, C.neighbour) and np.shares_memory(G.indptr, C.indptr)
+    assert np.shares_memory(G.data, solver.mat_data)
