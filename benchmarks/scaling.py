@@ -4,7 +4,8 @@
 
 For each resolution, in a process of its own (so that its peak memory is its own), prints particles, steps,
 wall time per step, particle-steps per second, the step in fused-pass equivalents (``step_cost.fused_pass`` on
-the same particles), the peak resident memory per particle and the phase shares; then the exponent b of a
+the same particles), the peak resident memory per particle, the viscous and pressure solves' iterations per step
+and the phase shares; then the exponent b of a
 least-squares fit  time per step ∝ particles^b. Peak memory per particle counts the whole process (Python,
 numba, the set-up) over the particles: it falls with size towards what the arrays themselves take.
 """
@@ -56,8 +57,11 @@ def main(argv=None) -> int:
             solver.advance(solver.time_step())
         solver.timer.totals.clear()
         t0 = time.perf_counter()
+        viscous_its = pressure_its = 0
         for _ in range(args.steps):
             solver.advance(solver.time_step())
+            viscous_its += solver.viscous_iterations
+            pressure_its += solver.pressure_iterations
         per_step = (time.perf_counter() - t0) / args.steps
         totals = solver.timer.totals
         total = sum(totals.values())
@@ -70,7 +74,8 @@ def main(argv=None) -> int:
         print(f"ROW {solver.n} {per_step} {pass_s} {rss}")
         print(f"D/dx {res:5.1f}  particles {solver.n:9,d}  steps {args.steps}  {1e3 * per_step:9.1f} ms/step  "
               f"{solver.n / per_step:.3e} particle-steps/s  {per_step / pass_s:5.1f} passes  "
-              f"{rss / solver.n:6.0f} B/particle  [{shares}]", flush=True)
+              f"{rss / solver.n:6.0f} B/particle  iterations per step: viscous {viscous_its / args.steps:.1f}, "
+              f"pressure {pressure_its / args.steps:.1f}  [{shares}]", flush=True)
     return 0
 
 

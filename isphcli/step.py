@@ -287,7 +287,7 @@ class StepSolver:
     # -- set-up ---------------------------------------------------------------------------------
     def _initialise_mass(self):
         """m_i = ρ_i⁰/ψ_i⁰ (docs/method.md, Disc geometry); with body_mass 'geometric' each body's masses scaled to ρ_s A."""
-        self.nl.build(self.p.x, self.p.y)
+        self.nl.build(self.p.x, self.p.y, support_count=self.pairs.count)
         op.number_density_and_colour(self.p.x, self.p.y, self.box, self.nl.start, self.nl.index, self.s.h,
                                      self.colour, self.psi, self.chat)
         self.mass[:] = self.p.rest_density / self.psi
@@ -298,14 +298,15 @@ class StepSolver:
         if self.s.geometric_body_mass:
             for b in range(B.count):
                 self.mass[B.particles[B.start[b]:B.start[b + 1]]] /= self.body_volume_ratio[b]
-        self.refresh_fields(self.p.x, self.p.y)
+        self.refresh_fields(self.p.x, self.p.y, counted=True)
 
-    def refresh_fields(self, x, y, with_viscous_force=False):
+    def refresh_fields(self, x, y, with_viscous_force=False, counted=False):
         """ψ, ĉ, V, a_i⁻¹, μ, ρ at the given positions (neighbour list must be valid there); optionally
         the explicit viscous force of the current velocities in the same pass as a_i. Fills the pair cache
-        that the step's later passes at these positions use."""
+        that the step's later passes at these positions use (``counted``: the neighbour list was just built
+        at these positions and counted the support's pairs)."""
         C = self.pairs
-        C.fill(x, y, self.box, self.nl.start, self.nl.index, self.s.h, self.colour, self.psi, self.chat)
+        C.fill(x, y, self.box, self.nl.start, self.nl.index, self.s.h, self.colour, self.psi, self.chat, counted)
         np.divide(1.0, self.psi, out=self.vol)
         properties.blend_viscosity(self.chat, self.s.mu_solid, self.s.mu_fluid, self.s.scheme, self.mu)
         if with_viscous_force:
@@ -401,10 +402,10 @@ class StepSolver:
         px, py = (self.xs, self.ys) if self.s.use_predicted else (x, y)
 
         T.start("neighbours")
-        self.nl.update(px, py)
+        counted = self.nl.update(px, py, support_count=self.pairs.count)
 
         T.start("properties")
-        self.refresh_fields(px, py, with_viscous_force=not self.s.implicit)
+        self.refresh_fields(px, py, with_viscous_force=not self.s.implicit, counted=counted)
         if self.s.blend_density:
             properties.blend_density(self.chat, self.s.rho_solid, self.s.rho_fluid, self.s.scheme, self.material_density)
         integ.effective_gravity(self.material_density, self.s.gx, self.s.gy, self.s.rho_fluid, self.s.reduce_x, self.s.reduce_y,

@@ -101,15 +101,19 @@ def _adjacent_cell(c, a, n, periodic):
 
 
 @njit(cache=True, parallel=True)
-def _scan(x, y, box, reach, ny, nx, cell_start, cell_particles, particle_cell, start, index, fill):
-    """Count (fill=False) or write (fill=True) the neighbours of every particle."""
+def _scan(x, y, box, reach, ny, nx, cell_start, cell_particles, particle_cell, start, index, fill, support,
+          support_count):
+    """Count (fill=False) or write (fill=True) the neighbours of every particle; while writing, also count those
+    with 0 < r < support into ``support_count`` unless it is empty (the pair cache's test, on the same r)."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
     r2max = reach * reach
+    counting = fill and support_count.shape[0] > 0
     for i in prange(x.shape[0]):
         c = particle_cell[i]
         cx = c // ny
         cy = c % ny
         w = start[i] if fill else 0
+        inside = 0
         for a in range(3):
             mx = _adjacent_cell(cx, a, nx, per_x)
             if mx < 0:
@@ -125,12 +129,19 @@ def _scan(x, y, box, reach, ny, nx, cell_start, cell_particles, particle_cell, s
                         continue
                     dx = minimum_image(x[i] - x[j], len_x, per_x)
                     dy = minimum_image(y[i] - y[j], len_y, per_y)
-                    if dx * dx + dy * dy < r2max:
+                    r2 = dx * dx + dy * dy
+                    if r2 < r2max:
                         if fill:
                             index[w] = j
+                            if counting:
+                                r = math.sqrt(r2)
+                                if r > 0.0 and r < support:
+                                    inside += 1
                         w += 1
         if not fill:
             start[i + 1] = w
+        elif counting:
+            support_count[i] = inside
 
 
 @njit(cache=True)
@@ -151,6 +162,9 @@ def max_displacement_sq(x, y, x_ref, y_ref, box):
         dy = minimum_image(y[i] - y_ref[i], len_y, per_y)
         out = max(out, dx * dx + dy * dy)
     return out
+
+
+_NO_COUNT = np.zeros(0, np.int32)
 
 
 class NeighborList:
@@ -195,26 +209,30 @@ class NeighborList:
             return True
         return max_displacement_sq(x, y, self.x_ref, self.y_ref, self.box.as_tuple()) >= (0.5 * self.skin) ** 2
 
-    def build(self, x, y) -> None:
+    def build(self, x, y, support_count=None) -> None:
+        """Build the list at x, y; with ``support_count`` (an int array over the particles) also count each
+        particle's neighbours with 0 < r < support into it, in the same scan (what ``PairCache.fill`` needs)."""
         box = self.box.as_tuple()
         _bin_particles(x, y, box, self.cell_x, self.cell_y, self.nx, self.ny, self.cell_start,
                        self.cell_particles, self.particle_cell)
+        counts = _NO_COUNT if support_count is None else support_count
         args = (x, y, box, self.reach, self.ny, self.nx, self.cell_start, self.cell_particles, self.particle_cell)
-        _scan(*args, self.start, self.index, False)
+        _scan(*args, self.start, self.index, False, self.support, counts)
         total = _prefix(self.start)
         if total > self.index.shape[0]:
             # a sixteenth of headroom at the first build (the count drifts by a few per cent as the particles
             # move), a quarter at a regrowth
             grow = 16 if self.builds == 0 else 4
             self.index = np.zeros(total + total // grow + 1, np.int32)
-        _scan(*args, self.start, self.index, True)
+        _scan(*args, self.start, self.index, True, self.support, counts)
         self.x_ref[:] = x
         self.y_ref[:] = y
         self.builds += 1
 
-    def update(self, x, y) -> bool:
-        """Rebuild if some particle moved more than half the skin; returns whether it rebuilt."""
+    def update(self, x, y, support_count=None) -> bool:
+        """Rebuild if some particle moved more than half the skin (counting into ``support_count`` as ``build``);
+        returns whether it rebuilt."""
         if self.needs_rebuild(x, y):
-            self.build(x, y)
+            self.build(x, y, support_count)
             return True
         return False

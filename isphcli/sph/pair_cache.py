@@ -2,9 +2,9 @@
 the support are computed once per step, at the positions where all the step's operators are evaluated,
 and reused by each later pass.
 
-The pair passes of ``operators`` spend most of their time evaluating r, W'(r) and the Laplacian factor
-of Eq. (15) (the gathers themselves are a tenth of it), and a Verlet list with a skin holds about a
-third more pairs than the support. ``PairCache.fill`` keeps only the pairs with 0 < r < 3h, packed row by row,
+The pair passes of ``operators`` spend their time reading the neighbours' positions and evaluating r, W'(r) and
+the Laplacian factor of Eq. (15) (reading and r alone are about half of a pass: docs/results.md, Speed and
+memory of the step), and a Verlet list with a skin holds about a third more pairs than the support. ``PairCache.fill`` keeps only the pairs with 0 < r < 3h, packed row by row,
 with W'(r)/r, and computes ψ and ĉ in the same pass. Each row starts with a slot for the diagonal, so that the
 cache's neighbour indices and row pointers are also the column indices and row pointers of the step's Laplacian
 matrices, which then hold only their values. The functions below are the operators of ``operators`` over that
@@ -65,10 +65,20 @@ class PairCache:
             self.dwr = np.zeros(self.capacity)
             kernel_gradients(x, y, box, self.first, self.count, self.neighbour, h, self.dwr)
 
-    def fill(self, x, y, box, start, index, h, colour, psi, colour_smoothed) -> None:
+    def fill(self, x, y, box, start, index, h, colour, psi, colour_smoothed, counted: bool = False) -> None:
         """Cache the support's pairs of the neighbour list (``start``, ``index``) at x, y, with ψ and ĉ
-        (``pair_geometry``)."""
-        nnz = support_row_pointers(x, y, box, start, index, h, self.count, self.first, self.indptr)
+        (``pair_geometry``). ``counted``: ``count`` already holds each row's support pairs at x, y (the neighbour
+        list's build counted them, ``NeighborList.build``), so the counting pass is skipped; a row whose count
+        turns out wrong is never overrun, and the cache is then counted and filled again."""
+        if not counted:
+            support_counts(x, y, box, start, index, h, self.count)
+        if self._pack(x, y, box, start, index, h, colour, psi, colour_smoothed) > 0:
+            support_counts(x, y, box, start, index, h, self.count)
+            if self._pack(x, y, box, start, index, h, colour, psi, colour_smoothed) > 0:
+                raise RuntimeError("pair cache: support counts disagree with the pairs found")
+
+    def _pack(self, x, y, box, start, index, h, colour, psi, colour_smoothed) -> int:
+        nnz = row_pointers(self.count, self.first, self.indptr)
         if nnz >= 2 ** 31:
             raise ValueError(f"{nnz} matrix entries exceed the 32-bit row pointers of the pair cache")
         capacity = grown_capacity(self.capacity, nnz)
@@ -76,7 +86,8 @@ class PairCache:
             self.capacity = capacity
             self.neighbour = np.zeros(capacity, np.int32)
             self.dwr = np.zeros(capacity)
-        pair_geometry(x, y, box, start, index, h, colour, self.first, self.neighbour, self.dwr, psi, colour_smoothed)
+        return pair_geometry(x, y, box, start, index, h, colour, self.first, self.count, self.neighbour, self.dwr,
+                             psi, colour_smoothed)
 
 
 @njit(cache=True, inline="always")
@@ -85,13 +96,11 @@ def _displacement(x, y, i, j, len_x, len_y, per_x, per_y):
 
 
 @njit(cache=True, parallel=True)
-def support_row_pointers(x, y, box, start, index, h, count, first, indptr):
-    """The number of listed pairs with 0 < r < 3h in each row, and the packed rows' pointers (a diagonal slot,
-    then the pairs); returns the entries of a matrix over them. The test is ``pair_geometry``'s, on the same r."""
+def support_counts(x, y, box, start, index, h, count):
+    """The number of listed pairs with 0 < r < 3h in each row (``pair_geometry``'s test, on the same r)."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
     r_support = QUINTIC_SUPPORT * h
-    n = x.shape[0]
-    for i in prange(n):
+    for i in prange(x.shape[0]):
         c = 0
         for k in range(start[i], start[i + 1]):
             dx, dy = _displacement(x, y, i, index[k], len_x, len_y, per_x, per_y)
@@ -99,6 +108,12 @@ def support_row_pointers(x, y, box, start, index, h, count, first, indptr):
             if r > 0.0 and r < r_support:
                 c += 1
         count[i] = c
+
+
+@njit(cache=True)
+def row_pointers(count, first, indptr):
+    """The packed rows' pointers (a diagonal slot, then the pairs); returns the entries of a matrix over them."""
+    n = count.shape[0]
     indptr[0] = 0
     for i in range(n):
         first[i] = indptr[i] + 1
@@ -118,20 +133,23 @@ def kernel_gradients(x, y, box, first, count, neighbour, h, dwr):
 
 
 @njit(cache=True, parallel=True)
-def pair_geometry(x, y, box, start, index, h, colour, first, neighbour, dwr, psi, colour_smoothed):
-    """Cache the pairs with 0 < r < 3h with W'(r)/r in the rows of ``support_row_pointers``; ψ_i = Σ_j W_ij with
-    the self term and the Shepard-normalised colour ĉ_i (Eq. 6) from the same pass. The Laplacian factor F_ij of
-    Eq. (15) is not stored: ``laplacian_factor`` gives it from W'(r)/r and r² in the passes that need it, which
-    read r anyway."""
+def pair_geometry(x, y, box, start, index, h, colour, first, count, neighbour, dwr, psi, colour_smoothed):
+    """Cache the pairs with 0 < r < 3h with W'(r)/r in the rows of ``row_pointers``; ψ_i = Σ_j W_ij with the self
+    term and the Shepard-normalised colour ĉ_i (Eq. 6) from the same pass. The Laplacian factor F_ij of Eq. (15)
+    is not stored: ``laplacian_factor`` gives it from W'(r)/r and r² in the passes that need it, which read r
+    anyway. Returns the number of rows whose pairs did not match ``count`` (never written past their end)."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
     w0 = quintic_w(0.0, h)
     c0 = cubic_w(0.0, h)
     r_support = QUINTIC_SUPPORT * h
+    mismatched = 0
     for i in prange(x.shape[0]):
         s = w0
         num = colour[i] * c0
         den = c0
         w = first[i]
+        end = first[i] + count[i]
+        found = 0
         neighbour[w - 1] = i
         dwr[w - 1] = 0.0
         for k in range(start[i], start[i + 1]):
@@ -144,12 +162,17 @@ def pair_geometry(x, y, box, start, index, h, colour, first, neighbour, dwr, psi
             num += colour[j] * wc
             den += wc
             if r > 0.0 and r < r_support:
-                dw = quintic_dwdr(r, h)
-                neighbour[w] = j
-                dwr[w] = dw / r
-                w += 1
+                found += 1
+                if w < end:
+                    dw = quintic_dwdr(r, h)
+                    neighbour[w] = j
+                    dwr[w] = dw / r
+                    w += 1
         psi[i] = s
         colour_smoothed[i] = num / den
+        if found != count[i]:
+            mismatched += 1
+    return mismatched
 
 
 def eta_squared(h: float) -> float:

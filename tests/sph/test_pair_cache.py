@@ -109,3 +109,30 @@ def test_kernel_gradients_are_recomputed_bitwise_after_release(make_lattice, mak
     assert cache.dwr.shape == kept.shape
     used = np.concatenate([np.arange(f, f + c) for f, c in zip(cache.first, cache.count)])
     assert np.array_equal(cache.dwr[used], kept[used]) and np.all(cache.dwr[cache.indptr[:-1]] == 0.0)
+
+
+def test_support_counts_from_the_neighbour_build_and_wrong_counts_are_recovered(make_lattice, make_neighbours):
+    """The neighbour list's build counts the support's pairs as the cache's own counting pass does, and a fill
+    told that wrong counts are right finds out, writes no row past its end and refills (same cache as a plain
+    fill)."""
+    n = 20
+    dx = 1.0 / n
+    h = 1.2 * dx
+    x, y = make_lattice(n, dx, jitter=0.3, periodic=False, seed=5)
+    box, nl = make_neighbours(x, y, h, 1.0, periodic=False, skin=0.4)
+    N = x.size
+    counted = np.zeros(N, np.int32)
+    nl.build(x, y, support_count=counted)
+    own = np.zeros(N, np.int32)
+    pc.support_counts(x, y, box, nl.start, nl.index, h, own)
+    assert np.array_equal(counted, own) and own.sum() > 0
+    colour = np.zeros(N)
+    plain = pc.PairCache(N)
+    plain.fill(x, y, box, nl.start, nl.index, h, colour, np.empty(N), np.empty(N))
+    for wrong in (own + 1, np.maximum(own - 1, 0)):
+        cache = pc.PairCache(N)
+        cache.count[:] = wrong
+        cache.fill(x, y, box, nl.start, nl.index, h, colour, np.empty(N), np.empty(N), counted=True)
+        assert np.array_equal(cache.count, plain.count) and np.array_equal(cache.indptr, plain.indptr)
+        assert np.array_equal(cache.neighbour[:cache.nnz], plain.neighbour[:plain.nnz])
+        assert np.array_equal(cache.dwr[:cache.nnz], plain.dwr[:plain.nnz])
