@@ -416,6 +416,8 @@ def write_figures(data: ReportInput, out_dir: Path) -> list[Path]:
     for label, name, ylabel in _FIGURES:
         if label in ("x_c", "omega") and not _moves(data, name):
             continue
+        if not any(c.series.get(name) is not None for c in data.cases if c.time.size):
+            continue  # no case recorded this quantity: no empty figure
         fig, ax = plt.subplots(figsize=(8, 5), dpi=120)
         marked = False
         for c, b, tag, colour, style in body_lines(data.cases, plt):

@@ -230,6 +230,8 @@ def test_shear_cases_columns_from_the_channel_and_the_body(tmp_path):
     assert row["slip_velocity"] == pytest.approx(0.0, abs=1e-12) and row["reynolds_w"] == pytest.approx(80.0)
     paths = write_figures(ReportInput([case], [], None, "sdr"), tmp_path)
     assert (tmp_path / "omega_over_shear.png") in paths
+    # the series figures of the recorded quantities only: this case has no body_v, so no empty v_c figure
+    assert (tmp_path / "y_c.png") in paths and not (tmp_path / "v_c.png").exists()
 
 
 def test_sed_columns_orientation_drift_and_terminal_speed(tmp_path):
