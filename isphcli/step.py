@@ -444,14 +444,19 @@ class StepSolver:
         # Eqs. (22)–(23)
         T.start("pressure_assembly")
         C = self.pairs
-        pc.divergence(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, self.us, self.vs,
-                      self.div)
+        relaxed = self.s.divergence_relaxation > dt
+        if relaxed:  # ∇·uⁿ too, for the relaxed right side (``_divergence_to_remove``), in the same pass
+            pc.divergence_of_two(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, self.us,
+                                 self.vs, self.u_old, self.v_old, self.div, self.div_rhs)
+        else:
+            pc.divergence(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, self.us,
+                          self.vs, self.div)
         integ.update_number_density(self.psi, self.div, dt, self.psi_star)
         properties.density(self.mass, self.psi_star, P.rest_density, self.chat, self.s.rho_solid, self.s.rho_fluid,
                            self.s.scheme, self.s.blend_density, self.rho_star)
         np.divide(1.0, self.rho_star, out=self.kappa)
         G = self._build_matrix(self.kappa, px, py)
-        integ.pressure_rhs(self._divergence_to_remove(px, py, dt), self.vol, self.a_tr, dt, self.rhs)
+        integ.pressure_rhs(self._divergence_to_remove(dt) if relaxed else self.div, self.vol, self.a_tr, dt, self.rhs)
 
         # Eq. (24)
         T.start("pressure_solve")
@@ -527,16 +532,11 @@ class StepSolver:
         self._check(dt)
         T.stop()
 
-    def _divergence_to_remove(self, px, py, dt):
-        """∇·u* for the right side of Eq. (24), or with a relaxation time τ > Δt, ∇·u* − (1 − Δt/τ) ∇·uⁿ: the
-        step's own change in full and the divergence uⁿ already has at the rate 1/τ (docs/method.md, Divergence
-        relaxation)."""
+    def _divergence_to_remove(self, dt):
+        """With a relaxation time τ > Δt, the right side of Eq. (24): ∇·u* − (1 − Δt/τ) ∇·uⁿ, the step's own change
+        in full and the divergence uⁿ already has at the rate 1/τ (docs/method.md, Divergence relaxation), from
+        ``div`` and the ∇·uⁿ that ``divergence_of_two`` left in ``div_rhs``."""
         tau = self.s.divergence_relaxation
-        if not tau > dt:
-            return self.div
-        C = self.pairs
-        pc.divergence(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, self.u_old,
-                      self.v_old, self.div_rhs)
         np.multiply(self.div_rhs, dt / tau - 1.0, out=self.div_rhs)
         self.div_rhs += self.div
         return self.div_rhs

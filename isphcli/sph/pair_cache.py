@@ -294,26 +294,43 @@ def gradient(x, y, box, start, count, neighbour, dwr, volume, a_inv, f, grad_x, 
         grad_y[i] = a_inv[i, 1] * bx + a_inv[i, 2] * by
 
 
+@njit(cache=True, inline="always")
+def _divergence_row(i, x, y, len_x, len_y, per_x, per_y, start, count, neighbour, dwr, volume, a_inv, u, v):
+    bxx = 0.0
+    bxy = 0.0
+    byx = 0.0
+    byy = 0.0
+    for k in range(start[i], start[i] + count[i]):
+        j = neighbour[k]
+        dx, dy = _displacement(x, y, i, j, len_x, len_y, per_x, per_y)
+        c = volume[j] * dwr[k]
+        du = c * (u[j] - u[i])
+        dv = c * (v[j] - v[i])
+        bxx += du * dx
+        bxy += du * dy
+        byx += dv * dx
+        byy += dv * dy
+    return bxx * a_inv[i, 0] + bxy * a_inv[i, 1] + byx * a_inv[i, 1] + byy * a_inv[i, 2]
+
+
 @njit(cache=True, parallel=True)
 def divergence(x, y, box, start, count, neighbour, dwr, volume, a_inv, u, v, div):
     """``operators.divergence`` (Eq. 13) over the cache."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
     for i in prange(x.shape[0]):
-        bxx = 0.0
-        bxy = 0.0
-        byx = 0.0
-        byy = 0.0
-        for k in range(start[i], start[i] + count[i]):
-            j = neighbour[k]
-            dx, dy = _displacement(x, y, i, j, len_x, len_y, per_x, per_y)
-            c = volume[j] * dwr[k]
-            du = c * (u[j] - u[i])
-            dv = c * (v[j] - v[i])
-            bxx += du * dx
-            bxy += du * dy
-            byx += dv * dx
-            byy += dv * dy
-        div[i] = bxx * a_inv[i, 0] + bxy * a_inv[i, 1] + byx * a_inv[i, 1] + byy * a_inv[i, 2]
+        div[i] = _divergence_row(i, x, y, len_x, len_y, per_x, per_y, start, count, neighbour, dwr, volume, a_inv, u, v)
+
+
+@njit(cache=True, parallel=True)
+def divergence_of_two(x, y, box, start, count, neighbour, dwr, volume, a_inv, u_a, v_a, u_b, v_b, div_a, div_b):
+    """``divergence`` of two velocity fields in one pass over the particles (each row's pairs are read again from
+    cache for the second), bitwise as two calls."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(x.shape[0]):
+        div_a[i] = _divergence_row(i, x, y, len_x, len_y, per_x, per_y, start, count, neighbour, dwr, volume, a_inv,
+                                   u_a, v_a)
+        div_b[i] = _divergence_row(i, x, y, len_x, len_y, per_x, per_y, start, count, neighbour, dwr, volume, a_inv,
+                                   u_b, v_b)
 
 
 @njit(cache=True, parallel=True)
