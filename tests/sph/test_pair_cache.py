@@ -93,13 +93,18 @@ def test_cached_operators_match_the_direct_forms(make_lattice, make_neighbours, 
     assert np.all(data_c[indptr_c[:-1]] == G_c.diagonal())  # the diagonal stays first in each row
 
 
-def test_kernel_gradients_are_recomputed_bitwise_after_release(make_lattice, make_neighbours):
+def _jittered_lattice(make_lattice, make_neighbours, periodic, seed):
+    """A 20 × 20 jittered lattice of the unit square with h = 1.2 Δx and a skin: x, y, box, list, h, N."""
     n = 20
     dx = 1.0 / n
     h = 1.2 * dx
-    x, y = make_lattice(n, dx, jitter=0.3, periodic=True, seed=7)
-    box, nl = make_neighbours(x, y, h, 1.0, periodic=True, skin=0.4)
-    N = x.size
+    x, y = make_lattice(n, dx, jitter=0.3, periodic=periodic, seed=seed)
+    box, nl = make_neighbours(x, y, h, 1.0, periodic=periodic, skin=0.4)
+    return x, y, box, nl, h, x.size
+
+
+def test_kernel_gradients_are_recomputed_bitwise_after_release(make_lattice, make_neighbours):
+    x, y, box, nl, h, N = _jittered_lattice(make_lattice, make_neighbours, periodic=True, seed=7)
     cache = pc.PairCache(N)
     cache.fill(x, y, box, nl.start, nl.index, h, np.zeros(N), np.empty(N), np.empty(N))
     kept = cache.dwr.copy()
@@ -115,12 +120,7 @@ def test_support_counts_from_the_neighbour_build_and_wrong_counts_are_recovered(
     """The neighbour list's build counts the support's pairs as the cache's own counting pass does, and a fill
     told that wrong counts are right finds out, writes no row past its end and refills (same cache as a plain
     fill)."""
-    n = 20
-    dx = 1.0 / n
-    h = 1.2 * dx
-    x, y = make_lattice(n, dx, jitter=0.3, periodic=False, seed=5)
-    box, nl = make_neighbours(x, y, h, 1.0, periodic=False, skin=0.4)
-    N = x.size
+    x, y, box, nl, h, N = _jittered_lattice(make_lattice, make_neighbours, periodic=False, seed=5)
     counted = np.zeros(N, np.int32)
     nl.build(x, y, support_count=counted)
     own = np.zeros(N, np.int32)

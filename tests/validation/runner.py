@@ -29,6 +29,11 @@ def run(name: str, **overrides):
     return record
 
 
+# the explicit predictor's own step in the channel start-ups of ``startup_errors`` (D/Δx = 20), so that every
+# projection is compared at the same time error
+STARTUP_STEP = {"numerics__dt_max": 3.125e-4}
+
+
 def startup_errors(case: str, **overrides) -> tuple[list[float], float]:
     """The channel start-up (``poiseuille`` or ``couette``) at 20 particles across, 0.7 wide, to t = 0.1: relative L2
     errors of u over the fluid against the series solution at t = 0.02, 0.05, 0.1, and the largest |v| at the end."""

@@ -9,11 +9,9 @@ import pytest
 
 from isphcli.simulation import build_setup
 from isphcli.step import StepSolver
-from .runner import load, run, startup_errors
+from .runner import STARTUP_STEP, load, run, startup_errors
 
-# the explicit predictor's own step at D/Δx = 20 in the channel flows, and a relaxation time ten steps long
-STARTUP_STEP = {"numerics__dt_max": 3.125e-4}
-RELAXED = {"numerics__divergence_relaxation": 3.125e-3}
+RELAXED = {"numerics__divergence_relaxation": 3.125e-3}  # ten start-up steps
 
 
 @pytest.mark.parametrize("case", ["poiseuille", "couette"])

@@ -7,11 +7,9 @@ import numpy as np
 import pytest
 
 from isphcli.stokes_reference import confined_rotation_rate
-from .runner import run, startup_errors
+from .runner import STARTUP_STEP, run, startup_errors
 
 INCREMENTAL = {"numerics__pressure_projection": "incremental", "numerics__viscous": "implicit"}
-# the explicit predictor's own step at D/Δx = 20 in the channel flows, so that the comparison is of the same time error
-STARTUP_STEP = {"numerics__dt_max": 3.125e-4}
 
 
 @pytest.mark.parametrize("case", ["poiseuille", "couette"])
