@@ -21,14 +21,14 @@ import numpy as np
 import scipy.sparse as sp
 
 from .cases.builders import Setup
-from .config.models import (BodyForceLimit, BodyMass, CaseConfig, ContactModel, GravityForm, LaplacianNormalisation, OperatorPositions,
+from .config.models import (BodyForceLimit, BodyMass, CaseConfig, FluidMass, ContactModel, GravityForm, LaplacianNormalisation, OperatorPositions,
                             PressureProjection, ProjectionWeights, Scheme, ViscousForm, ViscousIntegration)
 from .particles import FLUID, SOLID, WALL
 from .sph import operators as op
 from .sph import pair_cache as pc
 from .sph import contact, properties, rigid, shifting
 from .sph import integration as integ
-from .sph.kernels import QUINTIC_SUPPORT
+from .sph.kernels import QUINTIC_SUPPORT, lattice_number_density
 from .sph.linear import CoupledStiffBlockCG, Scratch, SolverDidNotConverge, StiffBlockPairCG, SymmetricSolver
 from .sph.neighbors import NeighborList
 
@@ -110,6 +110,8 @@ class StepSettings:
     use_predicted: bool
     mass_weights: bool
     geometric_body_mass: bool
+    uniform_body_mass: bool
+    lattice_fluid_mass: bool
     stress_form: bool
     mu_base: float  # the stress form's base viscosity; its excess over it acts through the central pair form
     g_step: float  # acceleration of the body-force limit of Eq. (18)
@@ -145,6 +147,8 @@ class StepSettings:
             use_predicted=num.operator_positions is OperatorPositions.predicted,
             mass_weights=num.projection_weights is ProjectionWeights.mass,
             geometric_body_mass=num.body_mass is BodyMass.geometric,
+            uniform_body_mass=num.body_mass is BodyMass.uniform,
+            lattice_fluid_mass=num.fluid_mass is FluidMass.lattice,
             stress_form=num.viscous_form is ViscousForm.stress, mu_base=min(1.0, num.viscosity_ratio),
             g_step=_step_acceleration(config, gx, gy, reduced),
             contact_model=CONTACT_MODELS[contact.model], contact_range=contact.range or 1.5 * num.dx,
@@ -286,11 +290,15 @@ class StepSolver:
 
     # -- set-up ---------------------------------------------------------------------------------
     def _initialise_mass(self):
-        """m_i = ρ_i⁰/ψ_i⁰ (docs/method.md, Disc geometry); with body_mass 'geometric' each body's masses scaled to ρ_s A."""
+        """m_i = ρ_i⁰/ψ_i⁰ (docs/method.md, Disc geometry); with body_mass 'geometric' each body's masses scaled to ρ_s A,
+        with 'uniform' ρ_s A/N each; with fluid_mass 'lattice' the fluid's ρ_f/ψ_L (docs/method.md, Body mass, Fluid mass)."""
         self.nl.build(self.p.x, self.p.y, support_count=self.pairs.count)
         op.number_density_and_colour(self.p.x, self.p.y, self.box, self.nl.start, self.nl.index, self.s.h,
                                      self.colour, self.psi, self.chat)
         self.mass[:] = self.p.rest_density / self.psi
+        if self.s.lattice_fluid_mass:
+            fluid = self.p.phase == FLUID
+            self.mass[fluid] = self.p.rest_density[fluid] / lattice_number_density(self.s.dx, self.s.h)
         B = self.bodies
         # Σ 1/ψ_i⁰ of each body against its shape's area A: the discrete body's volume, hence its weight
         self.body_volume_ratio = np.array([np.sum(1.0 / self.psi[B.particles[B.start[b]:B.start[b + 1]]])
@@ -298,6 +306,10 @@ class StepSolver:
         if self.s.geometric_body_mass:
             for b in range(B.count):
                 self.mass[B.particles[B.start[b]:B.start[b + 1]]] /= self.body_volume_ratio[b]
+        elif self.s.uniform_body_mass:
+            for b in range(B.count):
+                idx = B.particles[B.start[b]:B.start[b + 1]]
+                self.mass[idx] = self.p.rest_density[idx] * (B.area[b] / idx.shape[0])
         self.refresh_fields(self.p.x, self.p.y, counted=True)
 
     def refresh_fields(self, x, y, with_viscous_force=False, counted=False):

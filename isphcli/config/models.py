@@ -65,6 +65,12 @@ class ProjectionWeights(str, Enum):
 class BodyMass(str, Enum):
     particles = "particles"
     geometric = "geometric"
+    uniform = "uniform"
+
+
+class FluidMass(str, Enum):
+    particles = "particles"
+    lattice = "lattice"
 
 
 class BodyFill(str, Enum):
@@ -307,7 +313,15 @@ class Numerics(_Strict):
         BodyMass.particles,
         "mass of a body's particles: 'particles' m_i = ρ_s/ψ_i⁰ (the paper's, docs/method.md, Disc geometry), so the body weighs "
         "ρ_s Σ 1/ψ_i⁰, which departs from ρ_s A by up to a few per cent and not monotonically in the resolution; "
-        "'geometric' scales each body's m_i by A/Σ 1/ψ_i⁰ so that its mass and buoyant weight are those of the shape",
+        "'geometric' scales each body's m_i by A/Σ 1/ψ_i⁰ so that its mass and buoyant weight are those of the shape; "
+        "'uniform' gives each of a body's N particles ρ_s A/N, the shape's mass spread evenly (none of it set by where "
+        "the fluid lattice meets the body at release; docs/method.md, Body mass)",
+    )
+    fluid_mass: FluidMass = _field(
+        FluidMass.particles,
+        "mass of a fluid particle: 'particles' m_i = ρ_f/ψ_i⁰ (the paper's), so every fluid particle starts at ρ_f, "
+        "and those that start beside a body, where ψ_i⁰ departs from the lattice's, carry that mass away with them; "
+        "'lattice' m_i = ρ_f/ψ_L, ψ_L the number density of the undisturbed fluid lattice (docs/method.md, Fluid mass)",
     )
     body_fill: BodyFill = _field(
         BodyFill.auto,

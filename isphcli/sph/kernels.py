@@ -52,3 +52,15 @@ def cubic_w(r, h):
         return alpha * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
     t = 2.0 - q
     return alpha * 0.25 * t * t * t
+
+
+@njit(cache=True)
+def lattice_number_density(dx, h):
+    """ψ_L = Σ_j W(|r_j|, h) over the points r_j of the infinite square lattice of spacing dx, the origin included:
+    the number density of the undisturbed fluid (docs/method.md, Fluid mass)."""
+    m = int(math.ceil(QUINTIC_SUPPORT * h / dx))
+    s = 0.0
+    for i in range(-m, m + 1):
+        for j in range(-m, m + 1):
+            s += quintic_w(math.sqrt((i * dx) ** 2 + (j * dx) ** 2), h)
+    return s

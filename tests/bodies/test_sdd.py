@@ -97,3 +97,60 @@ def test_geometric_body_mass_gives_the_disc_the_mass_of_its_shape():
     # only the body's particles change
     fluid = plain.p.phase != 1
     assert np.array_equal(plain.mass[fluid], geometric.mass[fluid])
+
+
+def _solver(resolution, **overrides):
+    from isphcli.cases.builders import build
+    from isphcli.step import StepSolver
+
+    cfg = load("sdd", numerics__resolution=resolution, output__particle_frames=False, **overrides)
+    return StepSolver(cfg, build(cfg))
+
+
+def test_lattice_fluid_mass_is_the_bulk_particles_mass_everywhere():
+    from isphcli.sph.kernels import lattice_number_density
+
+    plain, lattice = _solver(8), _solver(8, numerics__fluid_mass="lattice")
+    fluid = plain.p.phase == 0
+    # the paper's m_i = ρ_f/ψ_i⁰ starts every fluid particle at ρ_f; the particles beside the disc, where ψ_i⁰ is
+    # not the lattice's, get masses off by several per cent
+    assert np.allclose(plain.rho[fluid], 1.0, rtol=1e-13, atol=0)
+    m_bulk = np.median(plain.mass[fluid])
+    assert np.max(np.abs(plain.mass[fluid] / m_bulk - 1.0)) > 0.05
+    # the lattice's number density is what the bulk particles of the built case sum (an independent sum)
+    psi_l = lattice_number_density(plain.s.dx, plain.s.h)
+    assert 1.0 / m_bulk == pytest.approx(psi_l, rel=1e-12)
+    assert np.all(lattice.mass[fluid] == 1.0 / psi_l)
+    # the bodies' and walls' masses are the same in both
+    assert np.array_equal(plain.mass[~fluid], lattice.mass[~fluid])
+
+
+def test_uniform_body_mass_is_the_shape_s_mass_spread_evenly_wherever_the_body_meets_the_lattice():
+    # The ellipse of the SED released a quarter of a spacing higher meets the fluid lattice elsewhere: the paper's
+    # (and the geometric) masses follow the kernel sums there and move its centre of mass and its inertia; the
+    # uniform masses do not (docs/method.md, Body mass)
+    def ellipse(body_mass, lift):
+        from isphcli.cases.builders import build
+        from isphcli.step import StepSolver
+
+        cfg = load("sed", numerics__resolution=8, numerics__body_mass=body_mass, output__particle_frames=False,
+                   bodies=[{"name": "ellipse", "shape": "ellipse", "diameter": 1.0, "aspect_ratio": 2.0,
+                            "center": [2.0, 24.0 + lift / 8], "angle": 45.0}])
+        solver = StepSolver(cfg, build(cfg))
+        b = solver.bodies
+        idx = b.particles[b.start[0]:b.start[1]]
+        m = solver.mass[idx]
+        centre = (np.sum(m * solver.p.offset_x[idx]) / m.sum(), np.sum(m * solver.p.offset_y[idx]) / m.sum())
+        return m, centre, solver.body_inertia[0], b.area[0]
+
+    m0, c0, i0, area = ellipse("uniform", 0.0)
+    m1, c1, i1, _ = ellipse("uniform", 0.25)
+    assert np.all(m0 == m0[0]) and m0.sum() == pytest.approx(1.1 * area, rel=1e-12)
+    assert np.array_equal(m0, m1) and i0 == i1
+    assert np.allclose(c0, 0.0, atol=1e-12) and np.allclose(c1, 0.0, atol=1e-12)
+    g0, gc0, gi0, _ = ellipse("geometric", 0.0)
+    g1, gc1, gi1, _ = ellipse("geometric", 0.25)
+    assert g0.sum() == pytest.approx(g1.sum(), rel=1e-12)  # the same weight, distributed differently
+    # measured at A/Δx = 8: the inertia moves by 0.94 %, the centre of mass by 0.0094 A
+    assert abs(gi1 / gi0 - 1.0) > 5e-3
+    assert np.hypot(*np.subtract(gc1, gc0)) > 5e-3
