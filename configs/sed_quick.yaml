@@ -18,10 +18,10 @@ bodies:
     center: [2.0, 24.0]
     angle: 45.0
 numerics:
-  # each body particle's mass scaled so that the ellipse weighs ρ_s A: with the paper's m_i = ρ_s/ψ_i⁰ the
-  # discrete body's weight depends on how its particles sit on the fluid lattice at release (V/A = 0.973 at 45°
-  # against 1.014 at 5°, A/Δx = 12), which moved the terminal speed by 2.7 % (docs/results.md, SED)
-  body_mass: geometric
+  # each of the ellipse's N particles weighs ρ_s A/N: with the paper's m_i = ρ_s/ψ_i⁰ the body's weight, and
+  # with the weight fixed ('geometric') still its distribution, follow how its particles sit on the fluid lattice
+  # at release, which moved the terminal speed by 2.7 % and 0.8 % (docs/method.md, Body mass)
+  body_mass: uniform
   scheme: WHM
   viscosity_ratio: 100
   resolution: 8
