@@ -248,10 +248,15 @@ class _IgnoreInterrupt:
             signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+LOCAL_FREE_PORT = "127.0.0.1:0"
+
+
 def _local_client(jobs: int):
     from distributed import Client, LocalCluster, WorkerPlugin
 
-    cluster = LocalCluster(processes=True, n_workers=jobs, threads_per_worker=1, dashboard_address=None,
+    # the scheduler serves HTTP even without a dashboard, on port 8787 unless told otherwise; a free local port
+    # keeps two sweeps on one machine from colliding (the second one warned and moved)
+    cluster = LocalCluster(processes=True, n_workers=jobs, threads_per_worker=1, dashboard_address=LOCAL_FREE_PORT,
                            silence_logs=logging.ERROR)
     client = Client(cluster)
     plugin = type("IgnoreInterrupt", (_IgnoreInterrupt, WorkerPlugin), {})()

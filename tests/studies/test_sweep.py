@@ -10,6 +10,7 @@ import signal
 import numpy as np
 import pytest
 
+from isphcli.studies.sweep import LOCAL_FREE_PORT, _local_client
 from tests.isph_testing import run_isph
 from tests.studies.helpers import body_series, kill_group, start_isph, wait_for, write_study
 
@@ -23,7 +24,7 @@ def test_local_processes_and_dask_cluster_give_identical_run_files(tmp_path):
 
     study = write_study(tmp_path, cases=[FAILING])
     local = run_isph("sweep", study, "-o", tmp_path / "local", "--jobs", "2", "--quiet", cwd=tmp_path, timeout=300)
-    with LocalCluster(processes=True, n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster:
+    with LocalCluster(processes=True, n_workers=2, threads_per_worker=1, dashboard_address=LOCAL_FREE_PORT) as cluster:
         remote = run_isph("sweep", study, "-o", tmp_path / "dask", "--scheduler", cluster.scheduler_address,
                           "--quiet", cwd=tmp_path, timeout=300)
     for result in (local, remote):
@@ -120,3 +121,27 @@ def test_threads_per_case_is_the_users_choice(tmp_path):
     assert result.returncode == 0, result.stderr
     summary = json.loads((tmp_path / "out" / "sweep.json").read_text())
     assert [case["threads"] for case in summary["cases"].values()] == [1]
+
+
+def test_a_sweep_s_local_cluster_starts_quietly_beside_another_on_the_default_port():
+    import socket
+    import warnings
+
+    held = socket.socket()
+    try:
+        held.bind(("127.0.0.1", 8787))
+        held.listen()
+    except OSError:
+        pass  # the port is already taken by something else: the situation the test is about
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # distributed warns "Port 8787 is already in use" when it moves
+            client, cluster = _local_client(1)
+        try:
+            assert client.submit(lambda: 1 + 1).result(timeout=60) == 2
+            assert cluster.scheduler.http_server.address == "127.0.0.1"
+        finally:
+            client.close()
+            cluster.close()
+    finally:
+        held.close()
