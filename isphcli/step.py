@@ -21,7 +21,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .cases.builders import Setup
-from .config.models import (BodyForceLimit, BodyMass, CaseConfig, FluidMass, ContactModel, GravityForm, LaplacianNormalisation, OperatorPositions,
+from .config.models import (BodyForceLimit, BodyMass, CaseConfig, ContactModel, FluidMass, GravityForm, LaplacianNormalisation, OperatorPositions,
                             PressureProjection, ProjectionWeights, Scheme, ViscousForm, ViscousIntegration)
 from .particles import FLUID, SOLID, WALL
 from .sph import operators as op
@@ -109,8 +109,7 @@ class StepSettings:
     implicit: bool
     use_predicted: bool
     mass_weights: bool
-    geometric_body_mass: bool
-    uniform_body_mass: bool
+    body_mass: BodyMass
     lattice_fluid_mass: bool
     stress_form: bool
     mu_base: float  # the stress form's base viscosity; its excess over it acts through the central pair form
@@ -146,8 +145,7 @@ class StepSettings:
             implicit=num.viscous is ViscousIntegration.implicit,
             use_predicted=num.operator_positions is OperatorPositions.predicted,
             mass_weights=num.projection_weights is ProjectionWeights.mass,
-            geometric_body_mass=num.body_mass is BodyMass.geometric,
-            uniform_body_mass=num.body_mass is BodyMass.uniform,
+            body_mass=num.body_mass,
             lattice_fluid_mass=num.fluid_mass is FluidMass.lattice,
             stress_form=num.viscous_form is ViscousForm.stress, mu_base=min(1.0, num.viscosity_ratio),
             g_step=_step_acceleration(config, gx, gy, reduced),
@@ -303,10 +301,10 @@ class StepSolver:
         # Σ 1/ψ_i⁰ of each body against its shape's area A: the discrete body's volume, hence its weight
         self.body_volume_ratio = np.array([np.sum(1.0 / self.psi[B.particles[B.start[b]:B.start[b + 1]]])
                                            for b in range(B.count)]) / B.area if B.count else np.zeros(0)
-        if self.s.geometric_body_mass:
+        if self.s.body_mass is BodyMass.geometric:
             for b in range(B.count):
                 self.mass[B.particles[B.start[b]:B.start[b + 1]]] /= self.body_volume_ratio[b]
-        elif self.s.uniform_body_mass:
+        elif self.s.body_mass is BodyMass.uniform:
             for b in range(B.count):
                 idx = B.particles[B.start[b]:B.start[b + 1]]
                 self.mass[idx] = self.p.rest_density[idx] * (B.area[b] / idx.shape[0])

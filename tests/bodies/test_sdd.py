@@ -75,12 +75,16 @@ def test_wam_falls_slower_than_whm_at_a_viscosity_contrast_and_equally_without_o
     assert y_wam[-1] == pytest.approx(15.96729400, abs=1e-7)
 
 
-def _disc_masses(resolution, body_mass):
+def _solver(case, resolution, **overrides):
     from isphcli.cases.builders import build
     from isphcli.step import StepSolver
 
-    cfg = load("sdd", numerics__resolution=resolution, numerics__body_mass=body_mass, output__particle_frames=False)
-    solver = StepSolver(cfg, build(cfg))
+    cfg = load(case, numerics__resolution=resolution, output__particle_frames=False, **overrides)
+    return StepSolver(cfg, build(cfg))
+
+
+def _disc_masses(resolution, body_mass):
+    solver = _solver("sdd", resolution, numerics__body_mass=body_mass)
     b = solver.bodies
     return solver, solver.mass[b.particles[b.start[0]:b.start[1]]]
 
@@ -99,18 +103,10 @@ def test_geometric_body_mass_gives_the_disc_the_mass_of_its_shape():
     assert np.array_equal(plain.mass[fluid], geometric.mass[fluid])
 
 
-def _solver(resolution, **overrides):
-    from isphcli.cases.builders import build
-    from isphcli.step import StepSolver
-
-    cfg = load("sdd", numerics__resolution=resolution, output__particle_frames=False, **overrides)
-    return StepSolver(cfg, build(cfg))
-
-
 def test_lattice_fluid_mass_is_the_bulk_particles_mass_everywhere():
     from isphcli.sph.kernels import lattice_number_density
 
-    plain, lattice = _solver(8), _solver(8, numerics__fluid_mass="lattice")
+    plain, lattice = _solver("sdd", 8), _solver("sdd", 8, numerics__fluid_mass="lattice")
     fluid = plain.p.phase == 0
     # the paper's m_i = ρ_f/ψ_i⁰ starts every fluid particle at ρ_f; the particles beside the disc, where ψ_i⁰ is
     # not the lattice's, get masses off by several per cent
@@ -130,13 +126,9 @@ def test_uniform_body_mass_is_the_shape_s_mass_spread_evenly_wherever_the_body_m
     # (and the geometric) masses follow the kernel sums there and move its centre of mass and its inertia; the
     # uniform masses do not (docs/method.md, Body mass)
     def ellipse(body_mass, lift):
-        from isphcli.cases.builders import build
-        from isphcli.step import StepSolver
-
-        cfg = load("sed", numerics__resolution=8, numerics__body_mass=body_mass, output__particle_frames=False,
-                   bodies=[{"name": "ellipse", "shape": "ellipse", "diameter": 1.0, "aspect_ratio": 2.0,
-                            "center": [2.0, 24.0 + lift / 8], "angle": 45.0}])
-        solver = StepSolver(cfg, build(cfg))
+        solver = _solver("sed", 8, numerics__body_mass=body_mass,
+                         bodies=[{"name": "ellipse", "shape": "ellipse", "diameter": 1.0, "aspect_ratio": 2.0,
+                                  "center": [2.0, 24.0 + lift / 8], "angle": 45.0}])
         b = solver.bodies
         idx = b.particles[b.start[0]:b.start[1]]
         m = solver.mass[idx]
