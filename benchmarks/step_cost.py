@@ -2,6 +2,7 @@
 the viscosity field non-uniform), for each pressure solver.
 
     python benchmarks/step_cost.py [--steps 200] [--jacobi-steps N] [--resolution 18] [--viscous implicit]
+                                   [--viscous-form laplacian]
                                    [--threads N] [--json]
 
 Prints particles, steps, wall time per step, particle-steps per second, pair interactions per second of
@@ -87,7 +88,7 @@ def _peak_rss_bytes() -> int:
 
 
 def measure(solver_name: str, steps: int, resolution: float, viscous: str, threads: int | None,
-            warm_steps: int = 3) -> dict:
+            warm_steps: int = 3, viscous_form: str = "stress") -> dict:
     import numba
 
     from isphcli.cases.builders import build
@@ -99,7 +100,7 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
         numba.set_num_threads(threads)
     raw = yaml.safe_load((ROOT / "configs" / "sdd.yaml").read_text())
     raw["numerics"].update(resolution=resolution, pressure_solver=solver_name, viscous=viscous,
-                           pressure_max_iterations=200000)
+                           viscous_form=viscous_form, pressure_max_iterations=200000)
     config = CaseConfig.model_validate(raw)
     rss_before = _peak_rss_bytes()
     setup = build(config)
@@ -152,6 +153,7 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
     return {
         "solver": solver_name,
         "viscous": viscous,
+        "viscous_form": viscous_form,
         "threads": numba.get_num_threads(),
         "particles": n,
         "pairs": listed_pairs,
@@ -185,6 +187,8 @@ def main(argv=None) -> int:
                          "within its cap at D/Δx = 18)")
     ap.add_argument("--resolution", type=float, default=18.0, help="particles per disc diameter")
     ap.add_argument("--viscous", default="explicit", choices=["explicit", "implicit"])
+    ap.add_argument("--viscous-form", default="stress", choices=["stress", "laplacian"],
+                    help="form of the viscous term (numerics.viscous_form)")
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--warm-steps", type=int, default=3, help="untimed steps first (compile, the disc starting)")
     ap.add_argument("--json", action="store_true", help="one JSON object per solver")
@@ -195,11 +199,11 @@ def main(argv=None) -> int:
     if args.jacobi_steps > 0:
         runs.append(("jacobi", args.jacobi_steps))
     for name, steps in runs:
-        r = measure(name, steps, args.resolution, args.viscous, args.threads, args.warm_steps)
+        r = measure(name, steps, args.resolution, args.viscous, args.threads, args.warm_steps, args.viscous_form)
         if args.json:
             print(json.dumps(r))
             continue
-        print(f"pressure solver {r['solver']} (viscous {r['viscous']}, {r['threads']} threads)")
+        print(f"pressure solver {r['solver']} (viscous {r['viscous']}, {r['viscous_form']} form, {r['threads']} threads)")
         print(f"  particles                {r['particles']:>12,d}")
         print(f"  neighbour pairs          {r['pairs']:>12,d}  (listed, skin included)")
         print(f"  pairs in support         {r['support_pairs']:>12,d}  (cached)")

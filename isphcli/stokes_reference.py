@@ -1,4 +1,6 @@
-"""Creeping-flow reference for SDR: the torque-free rotation rate of a cylinder at the centreline of plane Couette flow.
+"""Creeping-flow references: for SDR the torque-free rotation rate of a cylinder at the centreline of plane Couette
+flow; for a disc settling in creeping flow the drag of a cylinder translating along the axis of a closed box
+(:func:`confined_translation_drag`, at the end of this docstring).
 
 A circular cylinder of radius a (diameter D = 2a) is held with its centre fixed midway between two plane walls a
 distance W apart that move along x at ±ΔU/2, so that the undisturbed flow is u∞ = (γ̇ y, 0) with γ̇ = ΔU/W (origin
@@ -53,6 +55,15 @@ Accuracy (default resolution; tests/test_stokes_reference.py, benchmarks/stokes_
 * Small confinement: ω/γ̇ = −1/2 + K (D/W)² + O((D/W)⁴), and K fitted to these values agrees to 1e-8 with the
   first-reflection coefficient :func:`small_confinement_coefficient` (K = 0.27350…), found by a different route
   (a Fourier integral for the walls' reflection of the cylinder's stresslet).
+
+Translation in a closed box
+---------------------------
+:func:`confined_translation_drag`: the cylinder moves at U along the centreline of a closed box of width W, midway
+between its ends, all walls at rest. The same Stokeslets, on the same source circle and lines beyond the side walls
+and the end walls, with the mirror symmetry of this flow (u_x even in x and y, u_y odd in both). Its drag at D/W =
+0.05–0.25 in a box 4 W long is within 3.3e-5 of Faxén's series for an unbounded channel
+(:func:`faxen_translation_drag`), and does not move (< 1e-10) when the sources are doubled or the box lengthened by
+half; ends one width from the cylinder add 1.6e-6 of the drag at D/W = 1/8.
 
 Only numpy (and threadpoolctl, where installed, to keep BLAS on one thread); a call at the default resolution takes
 a few hundredths of a second.
@@ -261,6 +272,89 @@ def solve(diameter_over_width: float | None, *, rotation_rate: float | None = No
                           torque=-float(moment[:forces.size] @ forces), sources=all_sources, forces=all_forces,
                           cylinder_sources=cylinder_sources, cylinder_collocation=m_cyl,
                           wall_collocation_spacing=spacing, condition_number=float(singular[0] / singular[-1]))
+
+
+FAXEN_COEFFICIENTS = (-0.9157, 1.7244, -1.7302, 2.4056, -4.5913)
+"""Faxén's series for a cylinder translating midway between two plane walls (as quoted by Happel & Brenner, *Low
+Reynolds number hydrodynamics*, 1983): F/(μU) = 4π / (ln(1/k) + c₀ + c₁k² + c₂k⁴ + c₃k⁶ + c₄k⁸), k = D/W."""
+
+
+def faxen_translation_drag(diameter_over_width: float) -> float:
+    """F/(μU) of a cylinder translating along the centreline of a channel of width W (walls at rest, fluid at rest
+    far along it), from Faxén's series; accurate for small D/W (its last term is 1e-5 of the sum at D/W = 0.25)."""
+    k = diameter_over_width
+    c0, *rest = FAXEN_COEFFICIENTS
+    return 4.0 * math.pi / (math.log(1.0 / k) + c0 + sum(c * k ** (2 * (n + 1)) for n, c in enumerate(rest)))
+
+
+DEFAULT_BOX_HALF_LENGTH = 2.0
+
+
+def confined_translation_drag(diameter_over_width: float, *, box_half_length: float = DEFAULT_BOX_HALF_LENGTH,
+                              cylinder_sources: int = DEFAULT_CYLINDER_SOURCES,
+                              wall_sources_per_width: int = DEFAULT_WALL_SOURCES_PER_WIDTH) -> float:
+    """F/(μU) of a cylinder translating at U along the centreline of a closed rectangular box of width W and length
+    2 ``box_half_length`` W, midway between its ends, all walls at rest, in Stokes flow: the drag of a disc settling
+    on the axis of ``configs/sdd.yaml``'s box (centred), whose terminal speed in creeping flow is
+    (ρ_s − ρ_f) g A / (μ F/(μU))).
+
+    Units a = U = μ = 1; the same fundamental solutions as :func:`solve`, with sources beyond the two side walls
+    and the two end walls. The flow is u = (1, 0) on the cylinder and 0 on the walls, even in x and y along the
+    box (u_x) and odd in both across it (u_y), so a source's mirror images at (±x, ±y) carry (f_x, ±f_y). The drag
+    is the total force of the cylinder's sources, Σ f_x: the force the cylinder exerts on the fluid. The disturbance
+    decays along the box as exp(−4.21 |x|/W), so at the default half-length 2 W the ends change the drag by less
+    than 1e-4 against an unbounded channel, whose drag is Faxén's series (:func:`faxen_translation_drag`;
+    tests/test_stokes_reference.py).
+    """
+    if cylinder_sources % 4 or cylinder_sources < 4:
+        raise ValueError(f"cylinder_sources must be a positive multiple of 4, got {cylinder_sources}")
+    if not 0.0 < diameter_over_width < 1.0:
+        raise ValueError(f"D/W must lie in (0, 1), got {diameter_over_width}")
+    if box_half_length * 2.0 <= diameter_over_width:
+        raise ValueError("the box must be longer than the cylinder")
+    n_cyl = cylinder_sources // 4
+    theta = (np.arange(n_cyl) + 0.5) * (0.5 * np.pi / n_cyl)
+    cyl_sources = CYLINDER_SOURCE_RADIUS * np.stack([np.cos(theta), np.sin(theta)], axis=1)
+    m_cyl = COLLOCATION_PER_SOURCE * n_cyl
+    theta = (np.arange(m_cyl) + 0.5) * (0.5 * np.pi / m_cyl)
+    cyl_points = np.stack([np.cos(theta), np.sin(theta)], axis=1)
+    width = 2.0 / diameter_over_width
+    half_length = box_half_length * width
+    offset = WALL_SOURCE_OFFSET * width
+
+    def wall(length, place):
+        """Sources (beyond the wall by ``offset``) and collocation points along one quarter-plane wall."""
+        n = max(1, int(round(length * wall_sources_per_width / width)))
+        s = (np.arange(n) + 0.5) * (length / n)
+        c = (np.arange(COLLOCATION_PER_SOURCE * n) + 0.5) * (length / n / COLLOCATION_PER_SOURCE)
+        return place(s, offset), place(c, 0.0), math.sqrt(length / n / COLLOCATION_PER_SOURCE), c.size
+
+    side = wall(half_length + offset, lambda t, d: np.stack([t, np.full(t.size, 0.5 * width + d)], axis=1))
+    end = wall(0.5 * width + offset, lambda t, d: np.stack([np.full(t.size, half_length + d), t], axis=1))
+    keep_side = side[1][:, 0] <= half_length  # collocation on the walls themselves, not their continuation
+    keep_end = end[1][:, 1] <= 0.5 * width
+    sources = np.vstack([cyl_sources, side[0], end[0]])
+    points = np.vstack([cyl_points, side[1][keep_side], end[1][keep_end]])
+    weights = np.concatenate([np.full(m_cyl, math.sqrt(0.5 * np.pi / m_cyl)), np.full(keep_side.sum(), side[2]),
+                              np.full(keep_end.sum(), end[2])])
+
+    matrix = np.zeros((2 * len(points), 2 * len(sources)))
+    for sx, sy in _MIRRORS:
+        gxx, gxy, gyy = _stokeslet(points, sources * np.array([sx, sy]), None)
+        matrix[0::2, 0::2] += gxx
+        matrix[1::2, 0::2] += gxy
+        matrix[0::2, 1::2] += sx * sy * gxy
+        matrix[1::2, 1::2] += sx * sy * gyy
+    rhs = np.zeros(2 * len(points))
+    rhs[0:2 * m_cyl:2] = 1.0
+    row_weight = np.repeat(weights, 2)
+    matrix = matrix * row_weight[:, None]
+    rhs = rhs * row_weight
+    column_norm = np.linalg.norm(matrix, axis=0)
+    with _one_blas_thread():
+        unknowns, _, _, _ = np.linalg.lstsq(matrix / column_norm, rhs, rcond=None)
+    forces = (unknowns / column_norm).reshape(-1, 2)
+    return float(4.0 * forces[:n_cyl, 0].sum())
 
 
 def small_confinement_coefficient(quadrature_points: int = 200) -> float:

@@ -1,5 +1,6 @@
-"""The creeping-flow SDR reference (isphcli/stokes_reference.py): its exact unbounded limit, convergence, boundary
-residual, the small-confinement law, and the torque identity it rests on. ``pytest -s`` prints the tables.
+"""The creeping-flow references (isphcli/stokes_reference.py): for SDR its exact unbounded limit, convergence,
+boundary residual, the small-confinement law, and the torque identity it rests on; for a settling disc the drag of
+a cylinder translating in a closed box against Faxén's series. ``pytest -s`` prints the tables.
 """
 
 from __future__ import annotations
@@ -127,6 +128,30 @@ def test_a_periodic_row_of_cylinders_far_apart_turns_like_a_single_one():
         assert row.rotation_rate == pytest.approx(single, rel=1e-10)
         assert max(row.boundary_residual()) <= 1e-9
         assert abs(box / single - 1) < 1e-2
+
+
+@pytest.mark.parametrize("confinement", [0.05, 0.1, 0.125, 0.25])
+def test_a_translating_cylinder_in_a_long_closed_box_feels_faxen_s_drag(confinement):
+    """Two routes to one number: fundamental solutions in a closed box 4 W long (its ends felt by ~exp(−8.4))
+    against Faxén's series for an unbounded channel (measured within 3.3e-5 at D/W = 0.25, 9e-6 at 0.125)."""
+    box = sr.confined_translation_drag(confinement)
+    series = sr.faxen_translation_drag(confinement)
+    print(f"\nD/W = {confinement}: closed box {box:.9f}, Faxén {series:.9f} ({box / series - 1:+.1e})")
+    assert box == pytest.approx(series, rel=1e-4)
+
+
+def test_the_drag_in_the_box_does_not_move_with_the_sources_or_the_box_length():
+    base = sr.confined_translation_drag(0.125)
+    for variant in (dict(cylinder_sources=128), dict(wall_sources_per_width=64), dict(box_half_length=3.0)):
+        assert sr.confined_translation_drag(0.125, **variant) == pytest.approx(base, rel=1e-10), variant
+
+
+def test_end_walls_one_width_away_barely_add_drag():
+    """The ends hold the return flow back and add drag, but at one width from the cylinder only 1.6e-6 of it
+    (measured): a box 2 W long stands for the unbounded channel in the settling tests."""
+    long_box = sr.confined_translation_drag(0.125)
+    short = sr.confined_translation_drag(0.125, box_half_length=1.0)
+    assert long_box < short < long_box * (1 + 1e-5)
 
 
 def test_the_reference_imports_neither_numba_nor_the_solver():

@@ -171,7 +171,7 @@ XIA2009_SED_EVENTS = {
 # studies/benchmarks/
 REFERENCES = {"table1": TABLE1, "sdr": "studies/benchmarks/shear.py", "sdm": FHJ1994_MIGRATION,
               "ddd": "studies/benchmarks/ddd.py", "sed": "studies/benchmarks/sed.py",
-              "dkt_uhlmann": UHLMANN2005_DKT}
+              "dkt_uhlmann": UHLMANN2005_DKT, "creeping_settling": "studies/benchmarks/settling.py"}
 
 
 def table1_row(scheme: str, viscosity_ratio: float) -> Table1Row | None:

@@ -203,6 +203,29 @@ def test_without_a_sample_time_each_case_is_read_at_its_last_sample():
     assert rows[0]["sample_time"] == 2.0 and rows[0]["y_c"] == 3.0 and rows[0]["v_c"] == -1.0
 
 
+def test_a_disc_settling_in_creeping_flow_is_compared_with_the_stokes_speed_of_its_box():
+    from isphcli.config.loading import load_case
+    from isphcli.stokes_reference import confined_translation_drag
+    from isphcli.studies.report import CaseData, ReportInput, build_table
+
+    config = load_case(REPO / "configs" / "sdd_creeping.yaml").model_dump(mode="json")
+    # (λ_ρ − 1) g A Re / λ: the weight of the disc over the box's drag per unit speed and viscosity
+    stokes = 0.25 * math.pi / 4.0 * 0.1 / confined_translation_drag(1.0 / 8.0, box_half_length=2.0)
+    assert stokes == pytest.approx(0.0018598, rel=1e-4)
+    t = np.linspace(0.0, 6.0, 61)
+    t[-1] -= 1e-12  # a run's last sample time carries the round-off of its steps
+    v = -1.02 * stokes * (1.0 - np.exp(-4.0 * t))
+    case = CaseData("c", "c.nc", "completed", config, ["disc"], t, {"body_v": v[:, None]})
+    _, (row,) = build_table(ReportInput([case], [], 6.0, "creeping_settling"))
+    assert row["stokes_speed"] == pytest.approx(stokes, rel=1e-12)
+    assert row["stokes_difference"] == pytest.approx(0.02, abs=1e-9)
+    assert abs(row["speed_change_last_1"]) < 1e-8 and row["particle_reynolds"] == pytest.approx(1.02 * stokes * 0.1)
+    off_centre = {**config, "bodies": [{**config["bodies"][0], "center": [4.0, 12.0]}]}
+    _, (row,) = build_table(ReportInput([CaseData("o", "o.nc", "completed", off_centre, ["disc"], t,
+                                                  {"body_v": v[:, None]})], [], 6.0, "creeping_settling"))
+    assert math.isnan(row["stokes_speed"]) and math.isnan(row["stokes_difference"])
+
+
 def test_shear_cases_columns_from_the_channel_and_the_body(tmp_path):
     from isphcli.studies.report import CaseData, ReportInput, build_table, write_figures
 

@@ -1,0 +1,73 @@
+"""A disc settling in creeping flow on the axis of a closed box (``configs/sdd_creeping.yaml``): its settling speed
+against the exact Stokes speed of the same box.
+
+The reference is the drag F = λ μ U of a cylinder translating along the centreline of a closed rectangular box,
+midway between its ends (``stokes_reference.confined_translation_drag``), so a disc of area A and density ratio
+λ_ρ settles at U_S = (λ_ρ − 1) ρ_f g A / (λ μ_f) once its acceleration has died away. Lengths and times are in the
+config's units (ρ_f = 1, μ_f = 1/Re). The reference needs the disc centred in a box with walls all round; for any
+other set-up the columns are NaN. The run's particle Reynolds number U D/ν should be ≪ 1 (it is reported).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ...config.overrides import dotted_value
+from ...stokes_reference import confined_translation_drag
+
+CENTRED = 1e-6  # |offset of the release point from the box's centre| / its width: "centred"
+STEADY_WINDOW = 1.0  # time units over which the report gives the settling speed's relative change
+
+
+def stokes_settling_speed(config: dict, b: int = 0) -> float:
+    """U_S of body ``b`` of a case config, or NaN when the set-up is not a centred disc in a closed box."""
+    bodies = dotted_value(config, "bodies") or []
+    if b >= len(bodies) or bodies[b].get("shape", "disc") != "disc":
+        return math.nan
+    if dotted_value(config, "domain.periodic_x") or dotted_value(config, "domain.periodic_y"):
+        return math.nan
+    width = float(dotted_value(config, "domain.width"))
+    height = float(dotted_value(config, "domain.height"))
+    diameter = float(bodies[b].get("diameter", 1.0))
+    cx, cy = (float(v) for v in bodies[b]["center"])
+    gravity = dotted_value(config, "physics.gravity") or [0.0, 0.0]
+    if abs(cx - 0.5 * width) > CENTRED * width or abs(cy - 0.5 * height) > CENTRED * width:
+        return math.nan
+    if abs(float(gravity[0])) > 0.0 or float(gravity[1]) >= 0.0 or not 0.0 < diameter < width < height:
+        return math.nan
+    density_ratio = float(dotted_value(config, "physics.density_ratio") or 1.0)
+    viscosity = 1.0 / float(dotted_value(config, "physics.reynolds"))
+    drag = confined_translation_drag(diameter / width, box_half_length=0.5 * height / width)
+    weight = (density_ratio - 1.0) * abs(float(gravity[1])) * math.pi * diameter ** 2 / 4.0
+    return weight / (drag * viscosity)
+
+
+def _at(t: np.ndarray, f: np.ndarray, when: float) -> float:
+    """f at ``when`` (linear between samples), NaN outside the samples (sample times carry round-off)."""
+    if t.size == 0 or not t[0] - 1e-9 <= when <= t[-1] + 1e-9:
+        return math.nan
+    return float(np.interp(when, t, f))
+
+
+def creeping_settling_columns(case, b: int, sample_time: float | None) -> dict:
+    """The settling speed −v_c at the sample time (default: the last sample), its relative change over the
+    STEADY_WINDOW before it, the particle Reynolds number U D/ν, the Stokes speed of the same box
+    (``stokes_speed``) and the relative difference from it (positive: the disc falls faster)."""
+    t = case.time
+    when = sample_time if sample_time is not None else float(t[-1])
+    v = -case.series["body_v"][:, b]
+    speed = _at(t, v, when)
+    before = _at(t, v, when - STEADY_WINDOW)
+    stokes = stokes_settling_speed(case.config, b)
+    bodies = dotted_value(case.config, "bodies") or []
+    diameter = float(bodies[b].get("diameter", 1.0)) if b < len(bodies) else 1.0
+    reynolds = float(dotted_value(case.config, "physics.reynolds"))
+    return {
+        "settling_speed": speed,
+        "speed_change_last_1": (speed - before) / speed if speed and math.isfinite(before) else math.nan,
+        "particle_reynolds": speed * diameter * reynolds,
+        "stokes_speed": stokes,
+        "stokes_difference": (speed - stokes) / stokes if math.isfinite(stokes) else math.nan,
+    }

@@ -1,0 +1,31 @@
+"""A disc settling in creeping flow on the axis of a closed box settles at the exact Stokes speed of that box, to a
+first-order error in the particle spacing (configs/sdd_creeping.yaml; the reference is
+isphcli/stokes_reference.py::confined_translation_drag, checked against Faxén's series in
+tests/test_stokes_reference.py; docs/results.md, SDD in creeping flow)."""
+
+import math
+
+from isphcli.stokes_reference import confined_translation_drag
+from isphcli.studies.benchmarks.settling import stokes_settling_speed
+from tests.validation.runner import load, observed_order, run
+
+# a box 8 × 16 (its ends one width from the disc add 1.6e-6 of the drag), to t = 2
+SHORT_BOX = dict(domain__height=16.0, bodies__0__center=[4.0, 8.0], time__end=2.0)
+
+
+def _speed_error(resolution):
+    overrides = dict(numerics__resolution=resolution, **SHORT_BOX)
+    record = run("sdd_creeping", **overrides)
+    speed = -float(record.body_v[-1][0])
+    stokes = stokes_settling_speed(load("sdd_creeping", **overrides).model_dump(mode="json"))
+    assert stokes == (0.25 * math.pi / 4.0) * 0.1 / confined_translation_drag(0.125, box_half_length=1.0)
+    return speed / stokes - 1.0
+
+
+def test_the_settling_speed_converges_to_the_stokes_speed_at_first_order():
+    coarse, fine = _speed_error(8), _speed_error(12)
+    (order,) = observed_order([coarse, fine], [8, 12])
+    print(f"\nsettling speed − Stokes: {coarse:+.4%} at D/Δx = 8, {fine:+.4%} at 12; observed order {order:.2f}")
+    # measured: +4.90 % and +3.37 %, order 0.92 (the disc falls a little fast, too little drag)
+    assert abs(coarse) < 0.06 and abs(fine) < 0.04
+    assert 0.6 < order < 1.6
