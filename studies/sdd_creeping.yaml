@@ -1,6 +1,6 @@
 # The settling speed of a disc in creeping flow against the exact Stokes speed of its box (docs/results.md, SDD in
 # creeping flow): the resolution and the viscous term's two forms, and λ_μ = 1000 beside the default 100 at
-# D/Δx = 18. About 40 min on one core.
+# D/Δx = 18. 25 min of process time on one core (37 min of wall time beside other runs).
 base: ../configs/sdd_creeping.yaml
 name: sdd_creeping
 vary:

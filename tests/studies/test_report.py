@@ -226,6 +226,23 @@ def test_a_disc_settling_in_creeping_flow_is_compared_with_the_stokes_speed_of_i
     assert math.isnan(row["stokes_speed"]) and math.isnan(row["stokes_difference"])
 
 
+def test_the_creeping_settling_figure_plots_each_form_s_error_against_the_spacing(tmp_path):
+    from isphcli.config.loading import load_case
+    from isphcli.studies.report import CaseData, ReportInput, write_figures
+
+    t = np.linspace(0.0, 6.0, 61)
+    cases = []
+    for form in ("stress", "laplacian"):
+        for resolution in (10, 14):
+            config = load_case(REPO / "configs" / "sdd_creeping.yaml", {"numerics.viscous_form": form,
+                                                                         "numerics.resolution": resolution})
+            v = -0.00186 * (1.0 + 0.3 / resolution) * np.ones_like(t)
+            cases.append(CaseData(f"{form}{resolution}", "r.nc", "completed", config.model_dump(mode="json"),
+                                  ["disc"], t, {"body_v": v[:, None]}))
+    paths = write_figures(ReportInput(cases, [], 6.0, "creeping_settling"), tmp_path)
+    assert tmp_path / "settling_error.png" in paths
+
+
 def test_shear_cases_columns_from_the_channel_and_the_body(tmp_path):
     from isphcli.studies.report import CaseData, ReportInput, build_table, write_figures
 

@@ -6,7 +6,7 @@ Uhlmann 2005), ``sed`` (single ellipse descent); chosen by a study's ``reference
 
 from .ddd import ddd_columns, ddd_figures, dkt_uhlmann_columns, dkt_uhlmann_figures
 from .sed import sed_columns, sed_figures
-from .settling import creeping_settling_columns
+from .settling import creeping_settling_columns, creeping_settling_figure
 from .shear import sdm_columns, sdm_figure, sdr_columns, sdr_figure
 
 COLUMNS = {"sdr": sdr_columns, "sdm": sdm_columns, "ddd": ddd_columns, "sed": sed_columns,
@@ -14,6 +14,6 @@ COLUMNS = {"sdr": sdr_columns, "sdm": sdm_columns, "ddd": ddd_columns, "sed": se
 # figures beside the generic time series: reference -> fn(data, rows, plt) -> [(fig, file name), ...], with
 # data the report's input (its cases' series) and rows its table
 FIGURES = {"sdr": sdr_figure, "sdm": sdm_figure, "ddd": ddd_figures, "sed": sed_figures,
-           "dkt_uhlmann": dkt_uhlmann_figures}
+           "dkt_uhlmann": dkt_uhlmann_figures, "creeping_settling": creeping_settling_figure}
 
 __all__ = ["COLUMNS", "FIGURES"]

@@ -16,6 +16,7 @@ import numpy as np
 
 from ...config.overrides import dotted_value
 from ...stokes_reference import confined_translation_drag
+from ..figures import finish
 
 CENTRED = 1e-6  # |offset of the release point from the box's centre| / its width: "centred"
 STEADY_WINDOW = 1.0  # time units over which the report gives the settling speed's relative change
@@ -71,3 +72,43 @@ def creeping_settling_columns(case, b: int, sample_time: float | None) -> dict:
         "stokes_speed": stokes,
         "stokes_difference": (speed - stokes) / stokes if math.isfinite(stokes) else math.nan,
     }
+
+
+def creeping_settling_figure(data, rows: list[dict], plt):
+    """|settling speed/U_S − 1| against Δx/D on log axes, one line per viscous form and viscosity ratio (from the
+    cases' configs), the difference of the two forms where both ran at two resolutions or more, and a first-order
+    slope for reference. Returns [(fig, name)]."""
+    groups: dict[tuple, list[tuple[float, float]]] = {}
+    cases = {c.case_id: c for c in data.cases}
+    for r in rows:
+        c = cases.get(r["case"])
+        error = r.get("stokes_difference", math.nan)
+        if c is None or not math.isfinite(error):
+            continue
+        key = (str(dotted_value(c.config, "numerics.viscous_form") or "stress"),
+               float(dotted_value(c.config, "numerics.viscosity_ratio") or 1.0))
+        groups.setdefault(key, []).append((1.0 / float(dotted_value(c.config, "numerics.resolution")), error))
+    if not groups:
+        return []
+    fig, ax = plt.subplots(figsize=(6.5, 4.5), dpi=120)
+    for (form, ratio), pts in sorted(groups.items()):
+        pts.sort()
+        ax.plot([p[0] for p in pts], [abs(p[1]) for p in pts], "o-" if len(pts) > 1 else "s",
+                label=f"{form} form, λ_μ = {ratio:g}" + (" (settles fast)" if pts[0][1] > 0 else ""))
+    for ratio in sorted({k[1] for k in groups}):
+        stress = dict(groups.get(("stress", ratio), []))
+        laplacian = dict(groups.get(("laplacian", ratio), []))
+        common = sorted(set(stress) & set(laplacian))
+        if len(common) > 1:
+            ax.plot(common, [abs(stress[d] - laplacian[d]) for d in common], "^--", color="0.35",
+                    label=f"stress − Laplacian, λ_μ = {ratio:g}")
+    spacing = sorted({p[0] for pts in groups.values() for p in pts})
+    top = max(abs(p[1]) for pts in groups.values() for p in pts)
+    ax.plot(spacing, [top * s / spacing[-1] for s in spacing], "k:", lw=0.9, label="first order")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("particle spacing Δx / D")
+    ax.set_ylabel("|settling speed / Stokes speed − 1|")
+    finish(fig, ax, "Disc settling in creeping flow against the exact Stokes speed", legend_size=8)
+    return [(fig, "settling_error.png")]
+
