@@ -64,7 +64,7 @@ def _solve_bezout(p: int, q: int, k: int):
 def no_slip_plane(form: str, scheme: str, ratio: float, direction=(1, 0), h_ratio: float = 1.0) -> tuple[float, float]:
     """δ/Δx of the lower and the upper body for the given viscous form ('stress' | 'laplacian'), blend
     ('WHM' | 'WAM') and viscosity ratio μ_s/μ_f; Δx = 1, μ_f = 1."""
-    from isphcli.sph.kernels import cubic_w, quintic_dwdr
+    from isphcli.sph.kernels import cubic_w, quintic_w
     from isphcli.sph.operators import laplacian_pair_factor, viscous_pair
     from isphcli.sph.properties import WAM, WHM, blend
 
@@ -92,7 +92,6 @@ def no_slip_plane(form: str, scheme: str, ratio: float, direction=(1, 0), h_rati
     colour = solid.astype(float)
     psi = np.empty(n)
     chat = np.empty(n)
-    from isphcli.sph.kernels import quintic_w
     for k in range(n):
         s, num, den = quintic_w(0.0, h), colour[k] * cubic_w(0.0, h), cubic_w(0.0, h)
         for l, dx, dy, r in pairs(k):

@@ -12,11 +12,10 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from ...config.overrides import dotted_value
 from ...stokes_reference import confined_translation_drag
 from ..figures import finish
+from .sampling import sample_at
 
 CENTRED = 1e-6  # |offset of the release point from the box's centre| / its width: "centred"
 STEADY_WINDOW = 1.0  # time units over which the report gives the settling speed's relative change
@@ -45,13 +44,6 @@ def stokes_settling_speed(config: dict, b: int = 0) -> float:
     return weight / (drag * viscosity)
 
 
-def _at(t: np.ndarray, f: np.ndarray, when: float) -> float:
-    """f at ``when`` (linear between samples), NaN outside the samples (sample times carry round-off)."""
-    if t.size == 0 or not t[0] - 1e-9 <= when <= t[-1] + 1e-9:
-        return math.nan
-    return float(np.interp(when, t, f))
-
-
 def creeping_settling_columns(case, b: int, sample_time: float | None) -> dict:
     """The settling speed −v_c at the sample time (default: the last sample), its relative change over the
     STEADY_WINDOW before it, the particle Reynolds number U D/ν, the Stokes speed of the same box
@@ -59,8 +51,8 @@ def creeping_settling_columns(case, b: int, sample_time: float | None) -> dict:
     t = case.time
     when = sample_time if sample_time is not None else float(t[-1])
     v = -case.series["body_v"][:, b]
-    speed = _at(t, v, when)
-    before = _at(t, v, when - STEADY_WINDOW)
+    speed = sample_at(t, v, when)
+    before = sample_at(t, v, when - STEADY_WINDOW)
     stokes = stokes_settling_speed(case.config, b)
     bodies = dotted_value(case.config, "bodies") or []
     diameter = float(bodies[b].get("diameter", 1.0)) if b < len(bodies) else 1.0

@@ -16,6 +16,7 @@ from ...config.overrides import dotted_value
 from ...stokes_reference import confined_rotation_rate
 from ..figures import body_lines, finish
 from ..reference import FHJ1994_MIGRATION
+from .sampling import sample_at
 
 STEADY_WINDOW = 10.0  # time units over which a "steady" rotation rate may change by at most STEADY_CHANGE
 STEADY_CHANGE = 0.01
@@ -34,12 +35,6 @@ def _channel(config: dict) -> tuple[float, float, float, float]:
 def _diameter(config: dict, b: int) -> float:
     bodies = dotted_value(config, "bodies") or []
     return float(bodies[b].get("diameter", 1.0)) if b < len(bodies) else 1.0
-
-
-def _at(t: np.ndarray, f: np.ndarray, when: float) -> float:
-    if t.size == 0 or when > t[-1] + 1e-9 or when < t[0] - 1e-9:
-        return math.nan
-    return float(np.interp(when, t, f))
 
 
 def _stokes_rotation(confinement: float, config: dict) -> float:
@@ -63,8 +58,8 @@ def sdr_columns(case, b: int, sample_time: float | None) -> dict:
     t = case.time
     omega = case.series["body_omega"][:, b]
     when = sample_time if sample_time is not None else (float(t[-1]) if t.size else math.nan)
-    now = _at(t, omega, when)
-    before = _at(t, omega, when - STEADY_WINDOW)
+    now = sample_at(t, omega, when)
+    before = sample_at(t, omega, when - STEADY_WINDOW)
     change = abs(now - before) / abs(now) if now and math.isfinite(before) else math.nan
     ratio = now / shear if shear else math.nan
     stokes = _stokes_rotation(diameter / height, case.config)
@@ -88,7 +83,7 @@ def sdm_columns(case, b: int, sample_time: float | None) -> dict:
     y = case.series["body_y"][:, b]
     u = case.series["body_u"][:, b]
     when = sample_time if sample_time is not None else (float(t[-1]) if t.size else math.nan)
-    y_now = _at(t, y, when)
+    y_now = sample_at(t, y, when)
     off = np.abs(y - 0.5 * height) > CENTRELINE_BAND * height
     if t.size and not off[-1]:
         last_off = np.flatnonzero(off)
@@ -114,7 +109,7 @@ def sdm_columns(case, b: int, sample_time: float | None) -> dict:
         "fhj_max_deviation": fhj_max,
         "fhj_max_deviation_at_w": fhj_at,
         "t_centreline_w": settle / time_unit_w,
-        "slip_velocity": _at(t, u, when) - (ub + shear * y_now),
+        "slip_velocity": sample_at(t, u, when) - (ub + shear * y_now),
         "reynolds_w": delta_u * height / nu,
     }
 
