@@ -204,13 +204,7 @@ def solve(diameter_over_width: float | None, *, rotation_rate: float | None = No
         raise ValueError("a period needs walls and must exceed D/W (cylinders apart)")
 
     # Quarter-plane sources and collocation points; the mirror images supply the rest.
-    n_cyl = cylinder_sources // 4
-    theta = (np.arange(n_cyl) + 0.5) * (0.5 * np.pi / n_cyl)
-    cyl_sources = CYLINDER_SOURCE_RADIUS * np.stack([np.cos(theta), np.sin(theta)], axis=1)
-    m_cyl = COLLOCATION_PER_SOURCE * n_cyl
-    theta = (np.arange(m_cyl) + 0.5) * (0.5 * np.pi / m_cyl)
-    cyl_points = np.stack([np.cos(theta), np.sin(theta)], axis=1)
-    cyl_weight = math.sqrt(0.5 * np.pi / m_cyl)
+    n_cyl, cyl_sources, m_cyl, cyl_points, cyl_weight = _cylinder_quarter(cylinder_sources)
 
     width = period = None
     half_length, spacing = 0.0, math.inf
@@ -312,12 +306,7 @@ def confined_translation_drag(diameter_over_width: float, *, box_half_length: fl
         raise ValueError(f"D/W must lie in (0, 1), got {diameter_over_width}")
     if box_half_length * 2.0 <= diameter_over_width:
         raise ValueError("the box must be longer than the cylinder")
-    n_cyl = cylinder_sources // 4
-    theta = (np.arange(n_cyl) + 0.5) * (0.5 * np.pi / n_cyl)
-    cyl_sources = CYLINDER_SOURCE_RADIUS * np.stack([np.cos(theta), np.sin(theta)], axis=1)
-    m_cyl = COLLOCATION_PER_SOURCE * n_cyl
-    theta = (np.arange(m_cyl) + 0.5) * (0.5 * np.pi / m_cyl)
-    cyl_points = np.stack([np.cos(theta), np.sin(theta)], axis=1)
+    n_cyl, cyl_sources, m_cyl, cyl_points, cyl_weight = _cylinder_quarter(cylinder_sources)
     width = 2.0 / diameter_over_width
     half_length = box_half_length * width
     offset = WALL_SOURCE_OFFSET * width
@@ -335,7 +324,7 @@ def confined_translation_drag(diameter_over_width: float, *, box_half_length: fl
     keep_end = end[1][:, 1] <= 0.5 * width
     sources = np.vstack([cyl_sources, side[0], end[0]])
     points = np.vstack([cyl_points, side[1][keep_side], end[1][keep_end]])
-    weights = np.concatenate([np.full(m_cyl, math.sqrt(0.5 * np.pi / m_cyl)), np.full(keep_side.sum(), side[2]),
+    weights = np.concatenate([np.full(m_cyl, cyl_weight), np.full(keep_side.sum(), side[2]),
                               np.full(keep_end.sum(), end[2])])
 
     matrix = np.zeros((2 * len(points), 2 * len(sources)))
@@ -377,6 +366,18 @@ def small_confinement_coefficient(quadrature_points: int = 200) -> float:
     t = 20.0 * (nodes + 1.0)
     integrand = np.exp(-t) * t * ((1.0 - t) * np.cosh(t) - t * np.sinh(t)) / (np.sinh(t) * np.cosh(t) + t)
     return float(-20.0 * np.sum(weights * integrand))
+
+
+def _cylinder_quarter(cylinder_sources: int):
+    """The cylinder's sources (on r = ρa) and collocation points (on r = a) in the quarter x, y > 0, and the
+    collocation weight √(arc per point): (n sources, sources, m points, points, weight)."""
+    n = cylinder_sources // 4
+    theta = (np.arange(n) + 0.5) * (0.5 * np.pi / n)
+    sources = CYLINDER_SOURCE_RADIUS * np.stack([np.cos(theta), np.sin(theta)], axis=1)
+    m = COLLOCATION_PER_SOURCE * n
+    theta = (np.arange(m) + 0.5) * (0.5 * np.pi / m)
+    points = np.stack([np.cos(theta), np.sin(theta)], axis=1)
+    return n, sources, m, points, math.sqrt(0.5 * np.pi / m)
 
 
 def _stokeslet(points: np.ndarray, sources: np.ndarray, period: float | None = None):
