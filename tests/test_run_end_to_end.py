@@ -11,8 +11,6 @@ from isphcli import analytic
 from tests.isph_testing import run_isph
 from isphcli.output.runfile import read_run_file
 
-pytest.importorskip("isphcli.simulation", reason="the solver is not in this tree")
-
 # A small plane Poiseuille start-up (no bodies) and a small settling disc, a handful of steps each.
 POISEUILLE = {
     "case": "poiseuille",

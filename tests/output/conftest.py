@@ -14,7 +14,6 @@ TINY_RUN_ARGS = ["--set", "numerics.viscous=implicit", "--set", "time.end=0.4", 
 def tiny_run(tmp_path_factory):
     """Path of a run file of SMALL_CASE (a disc of density 1.25 released at (2, 6) in a 4 × 8 box, D/Δx = 8)
     run to t = 0.4 with frames at t = 0, 0.2 and 0.4: the disc has started to fall."""
-    pytest.importorskip("isphcli.simulation", reason="the solver is not in this tree")
     where = tmp_path_factory.mktemp("tiny_run")
     (where / "case.yaml").write_text(SMALL_CASE)
     result = run_isph("run", "case.yaml", "-o", "tiny.nc", *TINY_RUN_ARGS, cwd=where, timeout=600)

@@ -227,7 +227,6 @@ def test_bad_files_exit_2(tmp_path, frameless_run):
 
 def test_a_run_without_bodies_or_walls(tmp_path):
     """The periodic Taylor-Green vortex: no bodies, no walls; pictures and info still work."""
-    pytest.importorskip("isphcli.simulation", reason="the solver is not in this tree")
     from tests.isph_testing import run_isph
 
     (tmp_path / "tg.yaml").write_text(yaml.safe_dump({

@@ -21,8 +21,7 @@ from isphcli.output import checkpoint as ckpt
 from isphcli.output.runfile import read_run_file, write_run_file
 from isphcli.output.stream import PARTIAL, RunFileStream, part_path_for
 
-pytest.importorskip("isphcli.simulation", reason="the solver is not in this tree")
-from isphcli.simulation import run_simulation  # noqa: E402
+from isphcli.simulation import run_simulation
 
 # attributes that time the run: they differ between any two runs
 TIMINGS = ("created", "wall_time_s", "compile_time_s", "particle_steps_per_s")

@@ -14,8 +14,6 @@ from isphcli.studies.sweep import LOCAL_FREE_PORT, _local_client
 from tests.isph_testing import run_isph
 from tests.studies.helpers import body_series, kill_group, start_isph, wait_for, write_study
 
-pytest.importorskip("distributed")
-
 FAILING = {"numerics.viscosity_ratio": 30, "numerics.pressure_max_iterations": 1}
 
 
