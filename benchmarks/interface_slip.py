@@ -65,7 +65,7 @@ def no_slip_plane(form: str, scheme: str, ratio: float, direction=(1, 0), h_rati
     """δ/Δx of the lower and the upper body for the given viscous form ('stress' | 'laplacian'), blend
     ('WHM' | 'WAM') and viscosity ratio μ_s/μ_f; Δx = 1, μ_f = 1."""
     from isphcli.sph.kernels import cubic_w, quintic_w
-    from isphcli.sph.operators import laplacian_pair_factor, viscous_pair
+    from isphcli.sph.operators import VISCOUS_LAPLACIAN, VISCOUS_STRESS, laplacian_pair_factor, viscous_pair
     from isphcli.sph.properties import WAM, WHM, blend
 
     rows, period, top = strip_rows(*direction)
@@ -104,7 +104,7 @@ def no_slip_plane(form: str, scheme: str, ratio: float, direction=(1, 0), h_rati
     code = WHM if scheme == "WHM" else WAM
     mu = np.array([blend(c, float(ratio), 1.0, code) for c in chat])
     mu_base = min(1.0, float(ratio))
-    stress = form == "stress"
+    form_code = VISCOUS_STRESS if form == "stress" else VISCOUS_LAPLACIAN  # bodies at rest: body_relative is laplacian
 
     # steady x-momentum of the fluid rows: Σ_l C_kl (u_k − u_l) = 0, C_kl the pair term per unit u_kl
     fluid = np.flatnonzero(~solid)
@@ -114,8 +114,8 @@ def no_slip_plane(form: str, scheme: str, ratio: float, direction=(1, 0), h_rati
     u_body = np.where(y > top, 1.0, 0.0)
     for a, k in enumerate(fluid):
         for l, dx, dy, r in pairs(k):
-            fx, _ = viscous_pair(1.0 / psi[l], mu[k], mu[l], mu_base, stress,
-                                 laplacian_pair_factor(r, h), 1.0, dx, dy, 1.0, 0.0)
+            fx, _ = viscous_pair(1.0 / psi[l], mu[k], mu[l], mu_base, form_code,
+                                 laplacian_pair_factor(r, h), 1.0, dx, dy, 1.0, 0.0, 0.0)
             A[a, a] += fx
             if l in where:
                 A[a, where[l]] -= fx

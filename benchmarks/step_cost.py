@@ -133,7 +133,8 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
 
     def viscous_pass():
         pc.viscous_force(P.x, P.y, solver.box, C.first, C.count, C.neighbour, C.dwr, solver.s.eta2, solver.vol, solver.a_tr, solver.mu,
-                         solver.s.mu_base, solver.s.stress_form, P.u, P.v, solver.wall_axis, solver.wall_plane,
+                         solver.s.mu_base, solver.s.viscous_form, solver.band_omega, P.u, P.v, solver.wall_axis,
+                         solver.wall_plane,
                          solver.s.beta_max, solver.visc_x, solver.visc_y)
 
     work = (np.zeros(n), np.zeros(n), np.zeros(n))
@@ -187,7 +188,7 @@ def main(argv=None) -> int:
                          "within its cap at D/Δx = 18)")
     ap.add_argument("--resolution", type=float, default=18.0, help="particles per disc diameter")
     ap.add_argument("--viscous", default="explicit", choices=["explicit", "implicit"])
-    ap.add_argument("--viscous-form", default="stress", choices=["stress", "laplacian"],
+    ap.add_argument("--viscous-form", default="stress", choices=["stress", "laplacian", "body_relative"],
                     help="form of the viscous term (numerics.viscous_form)")
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--warm-steps", type=int, default=3, help="untimed steps first (compile, the disc starting)")

@@ -64,6 +64,8 @@ def limit_blas_threads() -> None:
 
 CONTACT_NONE, CONTACT_REPULSION, CONTACT_LUBRICATION = 0, 1, 2
 KEEP_APART_SWEEPS = 20  # an impulse can undo an earlier pair's constraint: sweep until none corrects, at most this
+VISCOUS_FORMS = {ViscousForm.laplacian: op.VISCOUS_LAPLACIAN, ViscousForm.stress: op.VISCOUS_STRESS,
+                 ViscousForm.body_relative: op.VISCOUS_BODY_RELATIVE}
 CONTACT_MODELS = {ContactModel.none: CONTACT_NONE, ContactModel.repulsion: CONTACT_REPULSION,
                   ContactModel.lubrication: CONTACT_LUBRICATION}
 
@@ -112,6 +114,7 @@ class StepSettings:
     body_mass: BodyMass
     lattice_fluid_mass: bool
     stress_form: bool
+    viscous_form: int  # operators.VISCOUS_LAPLACIAN, VISCOUS_STRESS or VISCOUS_BODY_RELATIVE
     mu_base: float  # the stress form's base viscosity; its excess over it acts through the central pair form
     g_step: float  # acceleration of the body-force limit of Eq. (18)
     contact_model: int  # CONTACT_NONE, CONTACT_REPULSION or CONTACT_LUBRICATION
@@ -147,7 +150,8 @@ class StepSettings:
             mass_weights=num.projection_weights is ProjectionWeights.mass,
             body_mass=num.body_mass,
             lattice_fluid_mass=num.fluid_mass is FluidMass.lattice,
-            stress_form=num.viscous_form is ViscousForm.stress, mu_base=min(1.0, num.viscosity_ratio),
+            stress_form=num.viscous_form is ViscousForm.stress, viscous_form=VISCOUS_FORMS[num.viscous_form],
+            mu_base=min(1.0, num.viscosity_ratio),
             g_step=_step_acceleration(config, gx, gy, reduced),
             contact_model=CONTACT_MODELS[contact.model], contact_range=contact.range or 1.5 * num.dx,
             particle_stiffness=contact.particle_stiffness,
@@ -175,7 +179,7 @@ class StepSolver:
                     "u_old", "v_old", "previous_dt")
     SETUP_ARRAYS = ("colour", "material_density", "is_wall", "movable", "wall_u", "wall_v", "dirichlet", "wall_axis",
                     "wall_plane", "held", "all_bodies", "contact_wall_axis", "contact_wall_position",
-                    "mu_base_field", "mass", "body_volume_ratio", "body_mass", "body_inertia")
+                    "mu_base_field", "body_of", "mass", "body_volume_ratio", "body_mass", "body_inertia")
 
     def restart_state(self) -> dict[str, np.ndarray]:
         """The arrays of a restart, named ``owner.attribute`` (``solver.p_previous``, ``p.x``, ``nl.index``, …)."""
@@ -213,6 +217,7 @@ class StepSolver:
         self.mu, self.rho, self.rho_star, self.psi_star, self.kappa = f(), f(), f(), f(), f()
         self.visc_x, self.visc_y = f(), f()
         self.mu_base_field = np.full(n, self.s.mu_base)
+        self.band_omega = np.zeros(n)  # the body-relative form's Ω of each particle's band (``update_band_rotation``)
         self.div, self.rhs, self.gpx, self.gpy = f(), f(), f(), f()
         # only the options that use them hold these (8 bytes per particle each)
         self.div_rhs = f() if self.s.divergence_relaxation > 0.0 else np.zeros(0)
@@ -232,6 +237,9 @@ class StepSolver:
         self.p_increment = np.zeros(n if self.s.incremental_pressure else 0)
         self.previous_dt = np.zeros(1)  # the last step's Δt, for the viscous warm start
         b = self.bodies
+        self.body_of = np.full(n, -1, np.int64)
+        for k in range(b.count):
+            self.body_of[b.particles[b.start[k]:b.start[k + 1]]] = k
         for k in range(b.count):
             if not b.free[k]:
                 self.dirichlet[b.particles[b.start[k]:b.start[k + 1]]] = True
@@ -322,7 +330,8 @@ class StepSolver:
         if with_viscous_force:
             pc.correction_tensor_and_viscous_force(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
                                                    self.s.by_moment, self.a_inv, self.a_tr, self.singular, self.mu,
-                                                   self.s.mu_base, self.s.stress_form, self.p.u, self.p.v,
+                                                   self.s.mu_base, self.s.viscous_form, self.band_omega,
+                                                   self.p.u, self.p.v,
                                                    self.wall_axis, self.wall_plane, self.s.beta_max, self.visc_x,
                                                    self.visc_y)
         else:
@@ -410,6 +419,8 @@ class StepSolver:
         if B.count:
             self._place_bodies(B.ref_x + dt * B.u, B.ref_y + dt * B.v, B.theta + dt * B.omega, self.xs, self.ys)
         px, py = (self.xs, self.ys) if self.s.use_predicted else (x, y)
+        if self.s.viscous_form == op.VISCOUS_BODY_RELATIVE:
+            self.update_band_rotation(px, py, dt if self.s.use_predicted else 0.0)
 
         T.start("neighbours")
         counted = self.nl.update(px, py, support_count=self.pairs.count)
@@ -557,9 +568,13 @@ class StepSolver:
         each component plus the excess viscosity's 2×2-block coupling of the components."""
         P = self.p
         G = self._build_matrix(self.mu_base_field if self.s.stress_form else self.mu, px, py)
+        C = self.pairs
         integ.viscous_system(G.data, G.indptr, G.indices, self.dirichlet, self.rho, self.vol, self.a_tr, self.s.reynolds,
                         dt, self.s.viscous_theta, P.u, P.v, self.gx_eff, self.gy_eff, P.u, P.v, px, py,
                         self.wall_axis, self.wall_plane, self.s.beta_max, self.rhs_u, self.rhs_v)
+        if self.s.viscous_form == op.VISCOUS_BODY_RELATIVE:
+            pc.add_band_rotation(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.mu,
+                                 self.s.mu_base, self.band_omega, self.dirichlet, self.rhs_u, self.rhs_v)
         coupled = False
         if self.s.stress_form:
             C, K = self.pairs, self.coupling
@@ -597,13 +612,22 @@ class StepSolver:
                     w *= theta
                     w += now
             pc.viscous_force(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.a_tr,
-                             self.mu, self.s.mu_base, self.s.stress_form, wu, wv, self.wall_axis,
+                             self.mu, self.s.mu_base, self.s.viscous_form, self.band_omega, wu, wv, self.wall_axis,
                              self.wall_plane, self.s.beta_max, self.visc_x, self.visc_y)
             B = self.bodies
             for k in np.nonzero(self.held)[0]:
                 idx = B.particles[B.start[k]:B.start[k + 1]]
                 self.us[idx] = P.u[idx] + dt * (self.visc_x[idx] / (self.s.reynolds * self.rho[idx]) + self.gx_eff[idx])
                 self.vs[idx] = P.v[idx] + dt * (self.visc_y[idx] / (self.s.reynolds * self.rho[idx]) + self.gy_eff[idx])
+
+    def update_band_rotation(self, x, y, ahead=0.0):
+        """Ω of each particle's band at x, y (``rigid.band_angular_velocity``), with the bodies placed ``ahead`` in
+        time along their present motion: the bodies' Ωⁿ, lagged from the last projection, as the body-relative
+        form's rotation term reads it."""
+        B = self.bodies
+        rigid.band_angular_velocity(x, y, self.box, self.body_of, B.ref_x + ahead * B.u, B.ref_y + ahead * B.v,
+                                    B.radius, B.semi_minor, B.angle + B.theta + ahead * B.omega, B.omega,
+                                    self.band_omega)
 
     def _viscous_warm_start(self, dt):
         """Leave in us, vs the last step's predictor increment u*ⁿ⁻¹ − uⁿ⁻¹ scaled by Δtⁿ/Δtⁿ⁻¹ (zero before the

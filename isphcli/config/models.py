@@ -97,6 +97,7 @@ class LaplacianNormalisation(str, Enum):
 class ViscousForm(str, Enum):
     stress = "stress"
     laplacian = "laplacian"
+    body_relative = "body_relative"
 
 
 class InitialFlowKind(str, Enum):
@@ -365,7 +366,9 @@ class Numerics(_Strict):
         "form of the viscous term of Eq. (2): 'stress', ∇·(μ(∇u + ∇uᵀ)), zero for any rigid motion whatever the "
         "viscosity contrast (the base viscosity min(μ_f, μ_s) in the Laplacian form, its excess in the central "
         "pair form; docs/method.md); 'laplacian', ∇·(μ∇u) of Eq. (14) as written, which resists a rigid rotation "
-        "where μ varies",
+        "where μ varies; 'body_relative', the Laplacian form with its excess over the base viscosity taken on the "
+        "velocity relative to the band's body's rigid rotation (Ωⁿ of the nearest body), zero for a body and fluid "
+        "turning together",
     )
 
     @model_validator(mode="after")

@@ -20,6 +20,8 @@ from .neighbors import separation
 DIM = 2
 ETA2_FACTOR = 0.01  # η² = 0.01 h² in the Laplacian's denominator (Eq. 15)
 SINGULAR_DETERMINANT = 1e-6  # det(a)/(tr a / 2)² below which a_i counts as near singular
+# the viscous term's forms (numerics.viscous_form; ``viscous_pair``)
+VISCOUS_LAPLACIAN, VISCOUS_STRESS, VISCOUS_BODY_RELATIVE = 0, 1, 2
 
 
 @njit(cache=True, parallel=True)
@@ -74,18 +76,28 @@ def wall_extrapolation(xi, yi, xj, yj, wall_axis_j, wall_plane_j, beta_max):
 
 
 @njit(cache=True, inline="always")
-def viscous_pair(volume_j, mu_i, mu_j, mu_base, stress, lap_k, beta, dx, dy, du, dv):
-    """One pair's term of the viscous force, before the 2d/tr a_i scale.
+def viscous_pair(volume_j, mu_i, mu_j, mu_base, form, lap_k, beta, dx, dy, du, dv, omega_ij):
+    """One pair's term of the viscous force, before the 2d/tr a_i scale, in the form ``form``.
 
-    Laplacian form (Eq. 14): V_j μ_ij F_ij β u_ij. Stress form, the divergence of τ = μ(∇u + ∇uᵀ) of Eq. (3):
-    the base viscosity μ_b = min(μ_f, μ_s) in
-    the same form, and the excess μ_ij − μ_b in the central form (d + 2) V_j (μ_ij − μ_b) F_ij (e_ij·u_ij) e_ij,
-    which is zero for any rigid motion pair by pair (u_ij ⊥ e_ij) and tends to ∇·(μ(∇u + ∇uᵀ)) where ∇·u = 0
-    (docs/method.md, **Viscous term**). β, the wall extrapolation, enters the base part only."""
+    ``VISCOUS_LAPLACIAN`` (Eq. 14): V_j μ_ij F_ij β u_ij. ``VISCOUS_STRESS``, the divergence of τ = μ(∇u + ∇uᵀ) of
+    Eq. (3): the base viscosity μ_b = min(μ_f, μ_s) in the same form, and the excess μ_ij − μ_b in the central form
+    (d + 2) V_j (μ_ij − μ_b) F_ij (e_ij·u_ij) e_ij, zero for any rigid motion pair by pair (u_ij ⊥ e_ij).
+    ``VISCOUS_BODY_RELATIVE``: the Laplacian form with its excess taken on the velocity relative to the band's
+    rigid rotation, V_j F_ij [μ_ij β u_ij − (μ_ij − μ_b)(Ω_ij × r_ij)], zero for a rigid motion at the body's
+    own rate Ω_ij (``omega_ij``, the pair's mean of ``rigid.band_angular_velocity``). β, the wall extrapolation,
+    enters the velocity differences only (docs/method.md, **Viscous term**)."""
     mu_ij = harmonic_mean(mu_i, mu_j)
-    if not stress:
+    if form != VISCOUS_STRESS:
         c = volume_j * mu_ij * lap_k * beta
-        return c * du, c * dv
+        fx = c * du
+        fy = c * dv
+        if form == VISCOUS_BODY_RELATIVE:
+            excess = mu_ij - mu_base
+            if excess > 0.0:
+                q = volume_j * excess * lap_k * omega_ij
+                fx += q * dy
+                fy -= q * dx
+        return fx, fy
     c = volume_j * mu_base * lap_k * beta
     fx = c * du
     fy = c * dv

@@ -216,8 +216,8 @@ def correction_tensor(x, y, box, start, count, neighbour, dwr, eta2, volume, by_
 
 @njit(cache=True, parallel=True)
 def correction_tensor_and_viscous_force(x, y, box, start, count, neighbour, dwr, eta2, volume, by_moment, a_inv,
-                                        a_trace, singular, mu, mu_base, stress, u, v, wall_axis, wall_plane,
-                                        beta_max, out_x, out_y):
+                                        a_trace, singular, mu, mu_base, form, band_omega, u, v, wall_axis,
+                                        wall_plane, beta_max, out_x, out_y):
     """``correction_tensor`` (Eq. 17) and ``viscous_force`` (Eq. 14) in one pass over the cache: the
     viscous sum needs tr a_i only as a final scale."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
@@ -241,8 +241,8 @@ def correction_tensor_and_viscous_force(x, y, box, start, count, neighbour, dwr,
             beta = 1.0
             if not own_wall:
                 beta = wall_extrapolation(x[i], y[i], x[j], y[j], wall_axis[j], wall_plane[j], beta_max)
-            fx, fy = viscous_pair(volume[j], mu[i], mu[j], mu_base, stress, lap_k, beta, dx, dy,
-                                   u[i] - u[j], v[i] - v[j])
+            fx, fy = viscous_pair(volume[j], mu[i], mu[j], mu_base, form, lap_k, beta, dx, dy,
+                                  u[i] - u[j], v[i] - v[j], 0.5 * (band_omega[i] + band_omega[j]))
             sx += fx
             sy += fy
         _store_inverse(i, axx, axy, ayy, moment, by_moment, a_inv, a_trace, singular)
@@ -252,9 +252,10 @@ def correction_tensor_and_viscous_force(x, y, box, start, count, neighbour, dwr,
 
 
 @njit(cache=True, parallel=True)
-def viscous_force(x, y, box, start, count, neighbour, dwr, eta2, volume, a_trace, mu, mu_base, stress, u, v, wall_axis,
-                  wall_plane, beta_max, out_x, out_y):
-    """The viscous force of Eq. (14), in the Laplacian or the stress form (``operators.viscous_pair``); wall
+def viscous_force(x, y, box, start, count, neighbour, dwr, eta2, volume, a_trace, mu, mu_base, form, band_omega, u, v,
+                  wall_axis, wall_plane, beta_max, out_x, out_y):
+    """The viscous force of Eq. (14), in the form ``form`` (``operators.viscous_pair``; ``band_omega``: the band's
+    angular velocity of the body-relative form, read by no other); wall
     neighbours carry the velocity extrapolated through the wall (``operators.wall_extrapolation``)."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
     for i in prange(x.shape[0]):
@@ -268,8 +269,8 @@ def viscous_force(x, y, box, start, count, neighbour, dwr, eta2, volume, a_trace
             if not own_wall:
                 beta = wall_extrapolation(x[i], y[i], x[j], y[j], wall_axis[j], wall_plane[j], beta_max)
             lap_k = laplacian_factor(dwr[k], dx * dx + dy * dy, eta2)
-            fx, fy = viscous_pair(volume[j], mu[i], mu[j], mu_base, stress, lap_k, beta, dx, dy,
-                                   u[i] - u[j], v[i] - v[j])
+            fx, fy = viscous_pair(volume[j], mu[i], mu[j], mu_base, form, lap_k, beta, dx, dy,
+                                  u[i] - u[j], v[i] - v[j], 0.5 * (band_omega[i] + band_omega[j]))
             sx += fx
             sy += fy
         scale = 2.0 * DIM / a_trace[i]
@@ -456,3 +457,31 @@ def assemble_coupling(x, y, box, start, count, neighbour, dwr, eta2, volume, mu,
         cyy[row] = theta * dyy
         rhs_u[i] += bu - (1.0 - theta) * eu
         rhs_v[i] += bv - (1.0 - theta) * ev
+
+
+@njit(cache=True, parallel=True)
+def add_band_rotation(x, y, box, start, count, neighbour, dwr, eta2, volume, mu, mu_base, band_omega, dirichlet,
+                      rhs_u, rhs_v):
+    """The body-relative form's rotation term on the right side of the implicit system of Eq. (21): with the
+    Laplacian matrix of the full μ on the left, Σ_j K^e_ij (Ω_ij × r_ij), K^e_ij = −V_i V_j (μ_ij − μ_b) F_ij ≥ 0,
+    the excess pairs' part of that matrix applied to the band's rigid rotation (Ω_ij lagged, from the last
+    projection), so that a rigid motion at Ω_ij feels no excess (``operators.viscous_pair``). Antisymmetric pair
+    by pair: it adds no momentum."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(count.shape[0]):
+        if dirichlet[i]:
+            continue
+        bu = 0.0
+        bv = 0.0
+        for k in range(start[i], start[i] + count[i]):
+            j = neighbour[k]
+            excess = harmonic_mean(mu[i], mu[j]) - mu_base
+            if excess <= 0.0:
+                continue
+            dx, dy = _displacement(x, y, i, j, len_x, len_y, per_x, per_y)
+            q = -volume[i] * volume[j] * excess * laplacian_factor(dwr[k], dx * dx + dy * dy, eta2) \
+                * 0.5 * (band_omega[i] + band_omega[j])
+            bu -= q * dy
+            bv += q * dx
+        rhs_u[i] += bu
+        rhs_v[i] += bv

@@ -1,5 +1,5 @@
 """Rigid bodies: the projection of a body's particle velocities to rigid motion (Eqs. 9, 10, 11, 12), their rigid
-placement and the force diagnostic. Near contact between bodies is in ``sph/contact.py``.
+placement, the force diagnostic and the band's angular velocity of the body-relative viscous form. Near contact between bodies is in ``sph/contact.py``.
 
 A body's particles are ``body_particles[body_start[b]:body_start[b+1]]``. Each body carries a reference
 point (its centroid, ``ref_x, ref_y``) and an angle; particle offsets from the reference in the body frame
@@ -8,7 +8,7 @@ are fixed at set-up, so a body stays exactly rigid however long it runs.
 
 import math
 
-from numba import njit
+from numba import njit, prange
 
 from .neighbors import minimum_image, wrap
 
@@ -138,3 +138,30 @@ def place_rigid(body_start, body_particles, offset_x, offset_y, ref_x, ref_y, th
             py = ref_y[b] + s_ * offset_x[i] + c * offset_y[i]
             x[i] = wrap(px, lo_x, len_x, per_x)
             y[i] = wrap(py, lo_y, len_y, per_y)
+
+
+@njit(cache=True, parallel=True)
+def band_angular_velocity(x, y, box, body_of, ref_x, ref_y, semi_major, semi_minor, phi, omega, out):
+    """Ω of the body each particle's band belongs to, for the body-relative viscous form (``operators.viscous_pair``):
+    a body particle's own body, any other particle's nearest body, by the distance along the ray from the body's
+    centre to its outline, |r − X|(1 − 1/ρ) with ρ = |R(−φ)(r − X)| in the semi-axes' units (|r − X| − R for a
+    disc). Zero without bodies."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    count = ref_x.shape[0]
+    for i in prange(x.shape[0]):
+        b = body_of[i]
+        if b < 0 and count > 0:
+            best = math.inf
+            for k in range(count):
+                rx = minimum_image(x[i] - ref_x[k], len_x, per_x)
+                ry = minimum_image(y[i] - ref_y[k], len_y, per_y)
+                c = math.cos(phi[k])
+                s_ = math.sin(phi[k])
+                xi = (c * rx + s_ * ry) / semi_major[k]
+                eta = (-s_ * rx + c * ry) / semi_minor[k]
+                rho = math.sqrt(xi * xi + eta * eta)
+                distance = math.hypot(rx, ry) * (1.0 - 1.0 / rho) if rho > 0.0 else -semi_minor[k]
+                if distance < best:
+                    best = distance
+                    b = k
+        out[i] = omega[b] if b >= 0 else 0.0

@@ -25,6 +25,7 @@ def _viscous_torque(form, ratio, omega=0.8):
     P.v[:] = omega * (P.x - 3.0)
     solver = StepSolver(cfg, setup)
     solver.nl.update(P.x, P.y)
+    solver.update_band_rotation(P.x, P.y)
     solver.refresh_fields(P.x, P.y, with_viscous_force=True)
     disc = P.phase == SOLID
     fx = solver.vol[disc] * solver.visc_x[disc]
@@ -35,6 +36,7 @@ def _viscous_torque(form, ratio, omega=0.8):
 def test_disc_held_in_a_rigidly_rotating_fluid_feels_no_viscous_torque():
     base = _viscous_torque("laplacian", 1.0)  # no contrast: only the lattice's own discretisation error
     stress = _viscous_torque("stress", 1000.0)
+    relative = _viscous_torque("body_relative", 1000.0)
     laplacian = _viscous_torque("laplacian", 1000.0)
     # the Stokes torque 4π μ Ω R² of a disc turning in fluid at rest, for scale
     stokes = 4.0 * np.pi * 0.8 * 0.25 / 39.15
@@ -42,6 +44,7 @@ def test_disc_held_in_a_rigidly_rotating_fluid_feels_no_viscous_torque():
           f"Stokes scale {stokes:.3e}")
     assert abs(laplacian) > 0.5 * stokes  # the Laplacian form brakes the rigid rotation ...
     assert abs(stress - base) < 1e-10 * stokes  # ... the stress form's excess viscosity adds nothing
+    assert abs(relative - base) < 1e-10 * stokes  # ... nor the body-relative form's, turning with the band
     assert abs(base) < 0.05 * stokes  # measured 0.030: the Laplacian's error at the ring-lattice interface
 
 

@@ -25,10 +25,10 @@ def laplacian(x, y, box, start, index, h, volume, a_trace, kappa, f, out):
 
 
 @njit(cache=True, parallel=True)
-def viscous_force(x, y, box, start, index, h, volume, a_trace, mu, mu_base, stress, u, v, wall_axis, wall_plane,
-                  beta_max, out_x, out_y):
-    """The viscous force for both velocity components (Eq. 14, operator of Eq. 15), in the Laplacian or the
-    stress form (``viscous_pair``); wall neighbours carry the velocity extrapolated through the wall
+def viscous_force(x, y, box, start, index, h, volume, a_trace, mu, mu_base, form, band_omega, u, v, wall_axis,
+                  wall_plane, beta_max, out_x, out_y):
+    """The viscous force for both velocity components (Eq. 14, operator of Eq. 15), in the form ``form``
+    (``viscous_pair``); wall neighbours carry the velocity extrapolated through the wall
     (``wall_extrapolation``)."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
     for i in prange(x.shape[0]):
@@ -43,8 +43,8 @@ def viscous_force(x, y, box, start, index, h, volume, a_trace, mu, mu_base, stre
             beta = 1.0
             if not own_wall:
                 beta = wall_extrapolation(x[i], y[i], x[j], y[j], wall_axis[j], wall_plane[j], beta_max)
-            fx, fy = viscous_pair(volume[j], mu[i], mu[j], mu_base, stress, laplacian_pair_factor(r, h), beta,
-                                  dx, dy, u[i] - u[j], v[i] - v[j])
+            fx, fy = viscous_pair(volume[j], mu[i], mu[j], mu_base, form, laplacian_pair_factor(r, h), beta,
+                                  dx, dy, u[i] - u[j], v[i] - v[j], 0.5 * (band_omega[i] + band_omega[j]))
             sx += fx
             sy += fy
         scale = 2.0 * DIM / a_trace[i]

@@ -14,10 +14,10 @@ def _close(a, b):
     return np.abs(a - b).max() <= 1e-12 * scale
 
 
-@pytest.mark.parametrize("stress", [False, True])
+@pytest.mark.parametrize("form", [op.VISCOUS_LAPLACIAN, op.VISCOUS_STRESS, op.VISCOUS_BODY_RELATIVE])
 @pytest.mark.parametrize("periodic", [False, True])
 @pytest.mark.parametrize("by_moment", [False, True])
-def test_cached_operators_match_the_direct_forms(make_lattice, make_neighbours, periodic, by_moment, stress):
+def test_cached_operators_match_the_direct_forms(make_lattice, make_neighbours, periodic, by_moment, form):
     n = 24
     dx = 1.0 / n
     h = 1.2 * dx
@@ -28,6 +28,7 @@ def test_cached_operators_match_the_direct_forms(make_lattice, make_neighbours, 
     colour = (rng.uniform(size=N) < 0.3).astype(float)
     mu = rng.uniform(1.0, 50.0, N)
     u, v, f = rng.normal(size=N), rng.normal(size=N), rng.normal(size=N)
+    omega = rng.normal(size=N)
     wall_axis = np.where(rng.uniform(size=N) < 0.1, 1, -1).astype(np.int64)
     wall_plane = np.zeros(N)
 
@@ -63,12 +64,13 @@ def test_cached_operators_match_the_direct_forms(make_lattice, make_neighbours, 
     assert _close(a_inv_c, a_inv) and _close(tr_c, tr) and np.array_equal(sing_c, sing)
 
     vx, vy = np.empty(N), np.empty(N)
-    direct(oracle.viscous_force, vol, tr, mu, 1.0, stress, u, v, wall_axis, wall_plane, 8.0, vx, vy)
+    direct(oracle.viscous_force, vol, tr, mu, 1.0, form, omega, u, v, wall_axis, wall_plane, 8.0, vx, vy)
     vx_c, vy_c = np.empty(N), np.empty(N)
-    pc.viscous_force(x, y, box, *C, cache.dwr, eta2, vol, tr, mu, 1.0, stress, u, v, wall_axis, wall_plane, 8.0, vx_c, vy_c)
+    pc.viscous_force(x, y, box, *C, cache.dwr, eta2, vol, tr, mu, 1.0, form, omega, u, v, wall_axis, wall_plane, 8.0, vx_c,
+                     vy_c)
     assert _close(vx_c, vx) and _close(vy_c, vy)
     pc.correction_tensor_and_viscous_force(x, y, box, *C, cache.dwr, eta2, vol, by_moment, a_inv_c, tr_c,
-                                           sing_c, mu, 1.0, stress, u, v, wall_axis, wall_plane, 8.0, vx_c, vy_c)
+                                           sing_c, mu, 1.0, form, omega, u, v, wall_axis, wall_plane, 8.0, vx_c, vy_c)
     assert _close(vx_c, vx) and _close(vy_c, vy) and _close(a_inv_c, a_inv)
 
     gx, gy, gx_c, gy_c = (np.empty(N) for _ in range(4))

@@ -1,5 +1,7 @@
 """The stress form of the viscous term leaves rigid motion alone at any viscosity contrast, and tends to
-∇·(μ(∇u + ∇uᵀ)) for a divergence-free field (isphcli/sph/operators.py::viscous_pair)."""
+∇·(μ(∇u + ∇uᵀ)) for a divergence-free field; the body-relative form leaves a body and fluid turning together
+alone, is the Laplacian form where the body does not turn, and adds no momentum
+(isphcli/sph/operators.py::viscous_pair)."""
 
 import numpy as np
 import pytest
@@ -26,11 +28,14 @@ def _field(make_lattice, make_neighbours, n=30, h_ratio=1.0, jitter=0.2):
     return x, y, box, nl, h, vol, tr, interior
 
 
-def _viscous(x, y, box, nl, h, vol, tr, mu, u, v, stress):
+def _viscous(x, y, box, nl, h, vol, tr, mu, u, v, stress, form=None, omega=0.0):
     N = x.size
     fx, fy = np.empty(N), np.empty(N)
     no_wall = np.full(N, -1, np.int64)
-    oracle.viscous_force(x, y, box, nl.start, nl.index, h, vol, tr, mu, float(mu.min()), stress, u, v, no_wall,
+    if form is None:
+        form = op.VISCOUS_STRESS if stress else op.VISCOUS_LAPLACIAN
+    band_omega = np.broadcast_to(np.asarray(omega, float), (N,)).copy()
+    oracle.viscous_force(x, y, box, nl.start, nl.index, h, vol, tr, mu, float(mu.min()), form, band_omega, u, v, no_wall,
                      np.zeros(N), 8.0, fx, fy)
     return fx, fy
 
@@ -82,3 +87,58 @@ def test_stress_form_tends_to_the_divergence_of_the_viscous_stress(make_lattice,
     rel_y = np.linalg.norm(sy[m] - 2 * y[m]) / np.linalg.norm(2 * y[m])
     assert rel_x < 0.03  # measured 0.0234 (n = 40 and 80 alike: a moment error, not a resolution one)
     assert rel_y < 0.05  # measured 0.0395
+
+
+@pytest.mark.parametrize("jitter", [0.0, 0.2])
+@pytest.mark.parametrize("ratio", [1.0, 10.0, 100.0, 1000.0])
+def test_body_relative_form_leaves_a_body_and_fluid_turning_together_alone(make_lattice, make_neighbours, ratio,
+                                                                          jitter):
+    """A rigid motion turning at the band's own rate Ω, across a jump of μ from 1 to λ_μ: the body-relative form
+    gives the force of the base viscosity alone (μ ≡ 1) to round-off, while at Ω = 0 in the band it is the
+    Laplacian form, which resists the rotation with a force of order λ_μ."""
+    x, y, box, nl, h, vol, tr, interior = _field(make_lattice, make_neighbours, jitter=jitter)
+    mu = np.where(x < 0.43, 1.0, ratio)
+    omega, (cx, cy), (U, V) = 0.7, (0.4, 0.55), (0.3, -1.1)
+    u = U - omega * (y - cy)
+    v = V + omega * (x - cx)
+    rx, ry = _viscous(x, y, box, nl, h, vol, tr, mu, u, v, None, op.VISCOUS_BODY_RELATIVE, omega)
+    bx, by = _viscous(x, y, box, nl, h, vol, tr, np.ones_like(mu), u, v, stress=False)
+    scale = ratio * omega / h
+    m = interior
+    assert np.abs(np.hypot(rx - bx, ry - by)[m]).max() < 1e-12 * scale
+    if jitter == 0.0:
+        assert np.abs(np.hypot(rx, ry)[m]).max() < 1e-12 * scale
+    still_x, still_y = _viscous(x, y, box, nl, h, vol, tr, mu, u, v, None, op.VISCOUS_BODY_RELATIVE, 0.0)
+    lx, ly = _viscous(x, y, box, nl, h, vol, tr, mu, u, v, stress=False)
+    assert np.array_equal(still_x, lx) and np.array_equal(still_y, ly)
+    if ratio > 1.0:
+        assert np.abs(np.hypot(lx - bx, ly - by)[m]).max() > 0.05 * (ratio - 1.0) * omega / h
+
+
+def test_body_relative_form_adds_no_momentum(make_lattice, make_neighbours):
+    """On a periodic jittered lattice with random μ, u and band rates, Σ_i (V_i tr a_i / 2d) f_i = 0: every pair's
+    term, the rotation term with the pair's mean rate included, is antisymmetric."""
+    n = 24
+    dx = 1.0 / n
+    h = 1.2 * dx
+    x, y = make_lattice(n, dx, jitter=0.25, periodic=True, seed=3)
+    box, nl = make_neighbours(x, y, h, 1.0, periodic=True)
+    N = x.size
+    rng = np.random.default_rng(5)
+    psi, chat = np.empty(N), np.empty(N)
+    op.number_density_and_colour(x, y, box, nl.start, nl.index, h, np.zeros(N), psi, chat)
+    vol = 1.0 / psi
+    a_inv, tr, sing = np.empty((N, 3)), np.empty(N), np.zeros(N, np.bool_)
+    op.correction_tensor(x, y, box, nl.start, nl.index, h, vol, False, a_inv, tr, sing)
+    mu = rng.uniform(1.0, 100.0, N)
+    u, v = rng.normal(size=N), rng.normal(size=N)
+    band = rng.normal(size=N)
+    fx, fy = _viscous(x, y, box, nl, h, vol, tr, mu, u, v, None, op.VISCOUS_BODY_RELATIVE, band)
+    weight = vol * tr / (2 * op.DIM)
+    for f in (fx, fy):
+        assert abs(np.sum(weight * f)) < 1e-12 * np.sum(np.abs(weight * f))
+    zero_u = np.zeros(N)
+    rx, ry = _viscous(x, y, box, nl, h, vol, tr, mu, zero_u, zero_u, None, op.VISCOUS_BODY_RELATIVE, band)
+    assert np.abs(rx).max() > 1.0  # the rotation term alone is not zero, and it too sums to nothing
+    for f in (rx, ry):
+        assert abs(np.sum(weight * f)) < 1e-12 * np.sum(np.abs(weight * f))

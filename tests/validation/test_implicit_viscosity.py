@@ -95,7 +95,8 @@ def _predictor(solver, dt, implicit, theta=1.0):
     return solver.us.copy(), solver.vs.copy()
 
 
-@pytest.mark.parametrize("form, motion", [("stress", "free"), ("laplacian", "free"), ("stress", "fixed")])
+@pytest.mark.parametrize("form, motion", [("stress", "free"), ("laplacian", "free"), ("stress", "fixed"),
+                                          ("body_relative", "fixed")])
 def test_implicit_system_at_theta_zero_is_the_explicit_predictor(form, motion):
     """The θ-method system of the implicit predictor at θ = 0 is (c_i) u* = c_i (uⁿ + Δt g) − G_μ uⁿ: the explicit
     predictor, with the same operator, walls (β), body rows, band, 2×2 excess blocks, ρ, V and tr a_i. It must
