@@ -14,6 +14,8 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from .clearance import body_problems
+
 SUPPORT_RADIUS_IN_H = 3.0  # quintic spline support, docs/method.md, Kernel and h
 
 
@@ -463,33 +465,9 @@ class CaseConfig(_Strict):
         names = [b.name for b in self.bodies]
         if len(set(names)) != len(names):
             raise ValueError(f"bodies: names must be unique, got {names}")
-        for k, b in enumerate(self.bodies):
-            a, _ = b.semi_axes
-            cx, cy = b.center
-            lo_x = 0.0 if not self.domain.periodic_x else -math.inf
-            hi_x = self.domain.width if not self.domain.periodic_x else math.inf
-            lo_y = 0.0 if not self.domain.periodic_y else -math.inf
-            hi_y = self.domain.height if not self.domain.periodic_y else math.inf
-            if not (lo_x + a + dx <= cx <= hi_x - a - dx and lo_y + a + dx <= cy <= hi_y - a - dx):
-                raise ValueError(
-                    f"bodies.{k} ({b.name}): centre {tuple(b.center)} with radius {a:g} must lie inside the "
-                    f"domain [0, {self.domain.width:g}] × [0, {self.domain.height:g}] and clear of the walls "
-                    f"by at least one particle spacing ({dx:.4g})"
-                )
-            if b.diameter / dx < 4 - 1e-9:
-                raise ValueError(
-                    f"bodies.{k} ({b.name}): diameter × resolution = {b.diameter / dx:.3g}; at least 4 particles "
-                    f"per diameter are needed"
-                )
-        for i in range(len(self.bodies)):
-            for j in range(i + 1, len(self.bodies)):
-                bi, bj = self.bodies[i], self.bodies[j]
-                d = math.dist(bi.center, bj.center)
-                if d < bi.semi_axes[0] + bj.semi_axes[0] + dx:
-                    raise ValueError(
-                        f"bodies.{i} ({bi.name}) and bodies.{j} ({bj.name}) overlap or are closer than one "
-                        f"particle spacing: centre distance {d:.4g}"
-                    )
+        problem = body_problems(self)  # outlines against walls and each other (config/clearance.py)
+        if problem:
+            raise ValueError(problem)
         return self
 
     def dimensionless_groups(self) -> dict[str, float]:
