@@ -43,7 +43,12 @@ time:
 """
 
 
-def run_isph(*args, cwd: Path, timeout: float = 120) -> subprocess.CompletedProcess:
+# A limit only against a hang (a deadlock, a wait on something that never comes), far above any test's run time
+# on a loaded machine: no test depends on how long a command takes.
+HANG_GUARD_S = 3600.0
+
+
+def run_isph(*args, cwd: Path, timeout: float = HANG_GUARD_S) -> subprocess.CompletedProcess:
     """The real command, in a fresh interpreter, with standard error not a terminal (as in a batch job)."""
     env = dict(os.environ, PYTHONPATH=str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     return subprocess.run([sys.executable, "-m", "isphcli.cli", *map(str, args)], cwd=cwd, capture_output=True,

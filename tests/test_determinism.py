@@ -28,7 +28,7 @@ def test_threading_layer_and_thread_count_do_not_change_the_result(tmp_path, mon
     for layer, threads in (("workqueue", 1), ("omp", 2)):
         monkeypatch.setenv("NUMBA_THREADING_LAYER", layer)
         out = tmp_path / f"{layer}.nc"
-        done = run_isph("run", "case.yaml", "-o", out, "--threads", threads, "-q", cwd=tmp_path, timeout=300)
+        done = run_isph("run", "case.yaml", "-o", out, "--threads", threads, "-q", cwd=tmp_path)
         assert done.returncode == 0, done.stderr
         files[layer] = xr.load_dataset(out)
     a, b = files["workqueue"], files["omp"]

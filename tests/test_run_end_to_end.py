@@ -23,7 +23,7 @@ POISEUILLE = {
 
 def test_run_writes_a_complete_run_file(tmp_path):
     (tmp_path / "poiseuille.yaml").write_text(yaml.safe_dump(POISEUILLE))
-    result = run_isph("run", "poiseuille.yaml", "--quiet", "--threads", "1", cwd=tmp_path, timeout=300)
+    result = run_isph("run", "poiseuille.yaml", "--quiet", "--threads", "1", cwd=tmp_path)
     assert result.returncode == 0, result.stderr  # time.max_steps ends a run as completed
     assert "Traceback" not in result.stderr
     with read_run_file(tmp_path / "poiseuille.nc") as ds:

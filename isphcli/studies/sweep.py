@@ -72,6 +72,12 @@ class _StopFlag:
             except (ImportError, ValueError):
                 self._event = None  # not inside a dask worker: nothing can ask this case to stop
 
+    def wait(self, timeout_s: float) -> bool:
+        """Block until the sweep asks to stop (or ``timeout_s`` passes); from then on the flag is set."""
+        if not self._set and self._event is not None:
+            self._set = bool(self._event.wait(timeout_s))
+        return self._set
+
     def __call__(self) -> bool:
         if self._set or self._event is None:
             return self._set
@@ -83,6 +89,35 @@ class _StopFlag:
             except Exception:  # scheduler gone: keep going; the result will be written locally
                 pass
         return self._set
+
+
+TEST_SIGNAL_ENV = "ISPH_SWEEP_TEST_SIGNAL"
+_TEST_SIGNALS = {"INT": signal.SIGINT, "KILL": signal.SIGKILL}
+
+
+def _test_signal_hook(case_id: str, stop: _StopFlag):
+    """For tests: ``ISPH_SWEEP_TEST_SIGNAL=CASE_ID:STEP:INT|KILL`` makes case CASE_ID, once it has taken STEP
+    steps, send SIGINT or SIGKILL to its process group (the sweep and its local workers), as a Ctrl-C on the
+    terminal or a kill -9 of the sweep would, at a known step rather than at a moment a test guesses. After
+    INT the case waits for the sweep's stop request to reach it, so it stops at that step on any machine.
+    Returns the ``progress`` callback for ``run_simulation`` (None when the variable names another case)."""
+    spec = os.environ.get(TEST_SIGNAL_ENV)
+    if not spec:
+        return None
+    target, at_step, name = spec.rsplit(":", 2)
+    if target != case_id:
+        return None
+    at_step, sig, fired = int(at_step), _TEST_SIGNALS[name], []
+
+    def progress(info) -> None:
+        if fired or info.step < at_step:
+            return
+        fired.append(info.step)
+        os.killpg(os.getpgrp(), sig)
+        if sig == signal.SIGINT:
+            stop.wait(timeout_s=300.0)
+
+    return progress
 
 
 def _failed_record(config: CaseConfig, reason: str):
@@ -145,8 +180,11 @@ def run_case(case_dir, resolved_yaml_text: str, *, threads: int | dict | None = 
             except ckpt.CheckpointError as exc:
                 summary["note"] = f"checkpoint not used: {exc}"
                 checkpoint.unlink(missing_ok=True)
-        record = run_simulation(config, should_stop=_StopFlag(stop_event), checkpoint_path=checkpoint,
-                                checkpoint_every_s=checkpoint_every_s, resume_from=resume, sink=stream)
+        stop = _StopFlag(stop_event)
+        hook = _test_signal_hook(case_dir.name, stop)
+        record = run_simulation(config, should_stop=stop, checkpoint_path=checkpoint,
+                                checkpoint_every_s=checkpoint_every_s, resume_from=resume, sink=stream,
+                                progress=hook, progress_interval_s=0.0 if hook else 0.5)
     except Exception as exc:  # a bug or an unexpected error in this case must not stop the others
         reason = f"error: {type(exc).__name__}: {exc}"
         summary.update(status=f"failed: {reason}", wall_time_s=time.perf_counter() - started)

@@ -16,6 +16,6 @@ def tiny_run(tmp_path_factory):
     run to t = 0.4 with frames at t = 0, 0.2 and 0.4: the disc has started to fall."""
     where = tmp_path_factory.mktemp("tiny_run")
     (where / "case.yaml").write_text(SMALL_CASE)
-    result = run_isph("run", "case.yaml", "-o", "tiny.nc", *TINY_RUN_ARGS, cwd=where, timeout=600)
+    result = run_isph("run", "case.yaml", "-o", "tiny.nc", *TINY_RUN_ARGS, cwd=where)
     assert result.returncode == 0, result.stderr
     return where / "tiny.nc"

@@ -233,7 +233,7 @@ def test_a_run_without_bodies_or_walls(tmp_path):
         "case": "taylor_green", "physics": {"reynolds": 100.0},
         "domain": {"width": 1.0, "height": 1.0, "periodic_x": True, "periodic_y": True},
         "numerics": {"resolution": 16}, "time": {"end": 0.05, "interval": 0.01, "frame_interval": 0.05}}))
-    result = run_isph("run", "tg.yaml", "--quiet", "--threads", "1", cwd=tmp_path, timeout=300)
+    result = run_isph("run", "tg.yaml", "--quiet", "--threads", "1", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     result = _invoke("render", tmp_path / "tg.nc", "--out", tmp_path / "pictures", "--animate", tmp_path / "tg.gif",
                      "--dpi", 50)

@@ -7,7 +7,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 import tracemalloc
 
 import numba
@@ -15,11 +14,12 @@ import numpy as np
 import pytest
 import yaml
 
-from tests.isph_testing import REPO, SMALL_CASE, run_isph, synthetic_record
+from tests.isph_testing import HANG_GUARD_S, REPO, SMALL_CASE, run_isph, synthetic_record
 from isphcli.config.models import CaseConfig
 from isphcli.output import checkpoint as ckpt
 from isphcli.output.runfile import read_run_file, write_run_file
-from isphcli.output.stream import PARTIAL, RunFileStream, part_path_for
+from isphcli.output.series import PARTICLE_FIELDS
+from isphcli.output.stream import PARTIAL, RunFileStream, _readable, part_path_for
 
 from isphcli.simulation import run_simulation
 
@@ -111,29 +111,29 @@ def test_memory_does_not_grow_with_the_frames(tmp_path):
     assert peaks["streamed", 40] - peaks["streamed", 10] < 3 * frame_bytes, (peaks, frame_bytes)
 
 
-def _resident_bytes() -> int:
-    with open("/proc/self/statm") as f:
-        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
-
-
-@pytest.mark.skipif(not os.path.exists("/proc/self/statm"), reason="reads the resident memory from /proc")
 def test_the_writer_keeps_no_frames_either(tmp_path):
-    # tracemalloc does not see the HDF5 library's memory: its chunk cache kept every frame written (up to
-    # 64 MB per variable) until the particle fields were defined without one
-    resident = []
+    # tracemalloc does not see the HDF5 library's memory: its chunk cache (64 MB per variable by default) kept
+    # every frame written until the particle fields were defined without one. A cache smaller than one frame's
+    # chunk holds no frame at all; the resume reads its source file the same way.
+    caches = []
 
     class Watched(RunFileStream):
         def frame(self, record, *fields):
             super().frame(record, *fields)
-            resident.append(_resident_bytes())
+            caches.append({name: self._file.nc[name].get_var_chunk_cache()[0] for name in PARTICLE_FIELDS})
 
-    config = _config(frame_interval=1e-4, max_steps=100)
+    config = _config(frame_interval=1e-4, max_steps=10)
     stream = Watched(tmp_path / "run.nc", config)
     record = run_simulation(config, sink=stream)
-    stream.finish(record)
-    frame_bytes = 5 * 8 * record.particles
-    per_frame = (resident[-1] - resident[20]) / (len(resident) - 21) / frame_bytes
-    assert len(resident) == 101 and per_frame < 0.25, per_frame  # it was 1.0
+    path = stream.finish(record)
+    frame_bytes = 8 * record.particles  # one chunk: one frame of one field
+    assert len(caches) == 11
+    assert all(size < frame_bytes for cache in caches for size in cache.values()), caches[0]
+    source = _readable(path)
+    try:
+        assert all(source[name].get_var_chunk_cache()[0] < frame_bytes for name in PARTICLE_FIELDS)
+    finally:
+        source.close()
 
 
 def _stopped_streamed_run(config, target, checkpoint, after_steps):
@@ -225,7 +225,7 @@ def test_a_run_killed_mid_run_leaves_a_readable_partial_file_that_the_resume_com
     (tmp_path / "run.yaml").write_text(yaml.safe_dump(config.model_dump(mode="json")))
     env = dict(os.environ, PYTHONPATH=str(REPO))
     killed = subprocess.run([sys.executable, "-c", KILLED_RUN, str(tmp_path / "run"), str(numba.get_num_threads()),
-                             "6"], env=env, capture_output=True, text=True, timeout=300)
+                             "6"], env=env, capture_output=True, text=True, timeout=HANG_GUARD_S)
     assert killed.returncode == -signal.SIGKILL, killed.stderr
     target, part = tmp_path / "run.nc", tmp_path / "run.nc.part"
     assert not target.exists() and part.exists()
@@ -253,21 +253,24 @@ def test_a_run_killed_mid_run_leaves_a_readable_partial_file_that_the_resume_com
 # point between frames is in the default suite (test_a_run_killed_mid_run_...).
 def test_isph_run_killed_from_outside_leaves_a_partial_run_file(tmp_path):
     (tmp_path / "case.yaml").write_text(SMALL_CASE)
-    args = ["run", "case.yaml", "-o", "run.nc", "--quiet", "--threads", "1", "--set", "time.frame_interval=0.002",
-            "--set", "time.interval=0.002", "--set", "time.end=5"]
+    args = ["run", "case.yaml", "-o", "run.nc", "--threads", "1", "--set", "time.frame_interval=0.002",
+            "--set", "time.interval=0.002", "--set", "time.end=5"]  # not --quiet: progress lines
     env = dict(os.environ, PYTHONPATH=str(REPO))
     proc = subprocess.Popen([sys.executable, "-m", "isphcli.cli", *args], cwd=tmp_path, env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     part = tmp_path / "run.nc.part"
     try:
-        deadline = time.monotonic() + 240
-        # a frame is about 90 kB: kill once several are on disk, at whatever point the run is then
-        while not (part.exists() and part.stat().st_size > 600_000):
-            assert proc.poll() is None and time.monotonic() < deadline, "the run ended or did not get going"
-            time.sleep(0.05)
+        # its first progress line (5 % of t_end, some 125 frames in): killed then, at whatever point the run has
+        # reached, with 95 % of the run still to go
+        for line in proc.stderr:
+            if " %  t = " in line:
+                break
+        else:
+            raise AssertionError("the run ended without a progress line")
     finally:
         proc.send_signal(signal.SIGKILL)
-        proc.wait(30)
+        proc.wait()
+        proc.stderr.close()
     assert not (tmp_path / "run.nc").exists()
     with read_run_file(part) as ds:
         assert ds.attrs["status"] == PARTIAL

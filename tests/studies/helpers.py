@@ -6,7 +6,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -40,20 +39,12 @@ def isph_env() -> dict:
     return dict(os.environ, PYTHONPATH=str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", ""))
 
 
-def start_isph(*args, cwd: Path) -> subprocess.Popen:
-    """``isph`` in its own session (process group), so that a test can signal the group."""
+def start_isph(*args, cwd: Path, env: dict | None = None) -> subprocess.Popen:
+    """``isph`` in its own session (process group), so that it can signal its group (the sweep's test hook,
+    ``isphcli.studies.sweep.TEST_SIGNAL_ENV``) without reaching pytest; ``env``: variables to add."""
     return subprocess.Popen([sys.executable, "-m", "isphcli.cli", *map(str, args)], cwd=cwd,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=isph_env(),
-                            start_new_session=True)
-
-
-def wait_for(predicate, timeout: float, what: str):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return
-        time.sleep(0.1)
-    raise AssertionError(f"timed out waiting for {what}")
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**isph_env(), **(env or {})}, start_new_session=True)
 
 
 def kill_group(proc: subprocess.Popen, sig=signal.SIGKILL) -> None:

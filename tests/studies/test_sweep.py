@@ -8,11 +8,11 @@ import json
 import signal
 
 import numpy as np
-import pytest
+import yaml
 
-from isphcli.studies.sweep import LOCAL_FREE_PORT, _local_client
-from tests.isph_testing import run_isph
-from tests.studies.helpers import body_series, kill_group, start_isph, wait_for, write_study
+from isphcli.studies.sweep import LOCAL_FREE_PORT, TEST_SIGNAL_ENV, _local_client
+from tests.isph_testing import HANG_GUARD_S, run_isph
+from tests.studies.helpers import body_series, kill_group, start_isph, write_study
 
 FAILING = {"numerics.viscosity_ratio": 30, "numerics.pressure_max_iterations": 1}
 
@@ -21,10 +21,10 @@ def test_local_processes_and_dask_cluster_give_identical_run_files(tmp_path):
     from distributed import LocalCluster
 
     study = write_study(tmp_path, cases=[FAILING])
-    local = run_isph("sweep", study, "-o", tmp_path / "local", "--jobs", "2", "--quiet", cwd=tmp_path, timeout=300)
+    local = run_isph("sweep", study, "-o", tmp_path / "local", "--jobs", "2", "--quiet", cwd=tmp_path)
     with LocalCluster(processes=True, n_workers=2, threads_per_worker=1, dashboard_address=LOCAL_FREE_PORT) as cluster:
         remote = run_isph("sweep", study, "-o", tmp_path / "dask", "--scheduler", cluster.scheduler_address,
-                          "--quiet", cwd=tmp_path, timeout=300)
+                          "--quiet", cwd=tmp_path)
     for result in (local, remote):
         assert result.returncode == 1, result.stderr  # the failing case makes the sweep fail ...
         assert "Traceback" not in result.stderr
@@ -50,15 +50,19 @@ def test_local_processes_and_dask_cluster_give_identical_run_files(tmp_path):
 def test_killed_sweep_resumes_without_recomputing_finished_cases(tmp_path):
     study = write_study(tmp_path, vary={"numerics.viscosity_ratio": [10, 30, 100]})
     out = tmp_path / "out"
-    proc = start_isph("sweep", study, "-o", out, "--jobs", "1", cwd=tmp_path)
+    # one worker runs the cases in order; the second kills the sweep and its workers (kill -9 of the group)
+    # at its third step: the first case is done, the second mid-run, the third not started
+    proc = start_isph("sweep", study, "-o", out, "--jobs", "1", cwd=tmp_path,
+                      env={TEST_SIGNAL_ENV: "viscosity_ratio=30:3:KILL"})
     try:
-        wait_for(lambda: any(out.glob("runs/*/run.nc")), 240, "a first run file")
+        _, err = proc.communicate(timeout=HANG_GUARD_S)
     finally:
-        kill_group(proc)  # SIGKILL to the sweep and its worker processes
-        proc.wait(30)
+        kill_group(proc)
+    assert proc.returncode == -signal.SIGKILL, err
     finished = {p.parent.name: p.stat().st_mtime_ns for p in out.glob("runs/*/run.nc")}
-    assert 1 <= len(finished) < 3
-    rerun = run_isph("sweep", study, "-o", out, "--jobs", "1", "--quiet", cwd=tmp_path, timeout=300)
+    assert set(finished) == {"viscosity_ratio=10"}
+    assert (out / "runs" / "viscosity_ratio=30" / "run.nc.part").exists()
+    rerun = run_isph("sweep", study, "-o", out, "--jobs", "1", "--quiet", cwd=tmp_path)
     assert rerun.returncode == 0, rerun.stderr
     runs = sorted(p.parent.name for p in out.glob("runs/*/run.nc"))
     assert runs == ["viscosity_ratio=10", "viscosity_ratio=100", "viscosity_ratio=30"]
@@ -67,7 +71,7 @@ def test_killed_sweep_resumes_without_recomputing_finished_cases(tmp_path):
     summary = json.loads((out / "sweep.json").read_text())
     assert {cid for cid, c in summary["cases"].items() if c["action"] == "skip"} == set(finished)
     assert all(c["status"] == "completed" for c in summary["cases"].values())
-    assert not list(out.rglob("*.tmp")) and not list(out.rglob("*.ckpt.npz"))
+    assert not list(out.rglob("*.tmp")) and not list(out.rglob("*.ckpt.npz")) and not list(out.rglob("*.part"))
     import xarray as xr
 
     with xr.open_dataset(out / "study.nc") as ds:
@@ -76,29 +80,32 @@ def test_killed_sweep_resumes_without_recomputing_finished_cases(tmp_path):
 
 
 def test_stopped_sweep_keeps_a_checkpoint_and_resumes_from_it(tmp_path):
-    # t = 12 is some 10 s of stepping on one core: the case is still running well after its first checkpoint
-    # (at t = 4 it could end, on a quiet machine, before the stop request reached it)
-    end = 12.0
-    study = write_study(tmp_path, vary={"numerics.viscosity_ratio": [100]}, set_={"time.end": end})
+    study = write_study(tmp_path, vary={"numerics.viscosity_ratio": [100]})
     out = tmp_path / "out"
-    # a checkpoint every 3 s: the first one says the case is past set-up and compilation, and stepping
-    proc = start_isph("sweep", study, "-o", out, "--jobs", "1", "--checkpoint-every", "0.05", cwd=tmp_path)
-    checkpoint = out / "runs" / "viscosity_ratio=100" / "run.ckpt.npz"
+    # the case sends Ctrl-C to the group at its third step and waits for the stop to reach it
+    proc = start_isph("sweep", study, "-o", out, "--jobs", "1", cwd=tmp_path,
+                      env={TEST_SIGNAL_ENV: "viscosity_ratio=100:3:INT"})
     try:
-        wait_for(checkpoint.exists, 300, "the case to be stepping")
-        kill_group(proc, signal.SIGINT)  # Ctrl-C on a terminal reaches the whole group
-        _, err = proc.communicate(timeout=120)
+        _, err = proc.communicate(timeout=HANG_GUARD_S)
     finally:
         kill_group(proc)
     assert proc.returncode == 1, err
     case = out / "runs" / "viscosity_ratio=100"
-    assert body_series(case / "run.nc")["status"] == "interrupted"
+    stopped = body_series(case / "run.nc")
+    assert stopped["status"] == "interrupted"
     assert (case / "run.ckpt.npz").exists()
-    rerun = run_isph("sweep", study, "-o", out, "--jobs", "1", "--quiet", cwd=tmp_path, timeout=300)
+    rerun = run_isph("sweep", study, "-o", out, "--jobs", "1", "--quiet", cwd=tmp_path)
     assert rerun.returncode == 0, rerun.stderr
-    assert "resumed from step" in rerun.stderr
+    assert "resumed from step 3" in rerun.stderr
     done = body_series(case / "run.nc")
+    end = yaml.safe_load(done["config"])["time"]["end"]
     assert done["status"] == "completed" and abs(done["time"][-1] - end) < 1e-9
+    # the samples up to the checkpoint, as the stopped run wrote them (its last one, at the stop, may be off
+    # the sampling grid, and the resumed run does not repeat it)
+    n = int(np.isin(stopped["time"], done["time"]).sum())
+    assert n >= len(stopped["time"]) - 1 and n >= 2
+    for name in ("time", "body_x", "body_y", "body_u", "body_v", "body_omega"):
+        assert np.array_equal(done[name][:n], stopped[name][:n]), name
     assert not (case / "run.ckpt.npz").exists()
 
 
@@ -115,7 +122,7 @@ def test_bad_study_input_exits_2(tmp_path):
 def test_threads_per_case_is_the_users_choice(tmp_path):
     study = write_study(tmp_path, vary={"numerics.viscosity_ratio": [10]})
     result = run_isph("sweep", study, "-o", tmp_path / "out", "--jobs", "1", "--threads", "1", "--quiet",
-                      cwd=tmp_path, timeout=300)
+                      cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     summary = json.loads((tmp_path / "out" / "sweep.json").read_text())
     assert [case["threads"] for case in summary["cases"].values()] == [1]
@@ -136,7 +143,7 @@ def test_a_sweep_s_local_cluster_starts_quietly_beside_another_on_the_default_po
             warnings.simplefilter("error")  # distributed warns "Port 8787 is already in use" when it moves
             client, cluster = _local_client(1)
         try:
-            assert client.submit(lambda: 1 + 1).result(timeout=60) == 2
+            assert client.submit(lambda: 1 + 1).result(timeout=HANG_GUARD_S) == 2
             assert cluster.scheduler.http_server.address == "127.0.0.1"
         finally:
             client.close()

@@ -110,7 +110,7 @@ def test_a_tiny_sampled_sweep_runs_end_to_end_and_the_report_writes_the_uq_table
     study = tmp_path / "tiny_uq.yaml"
     study.write_text(yaml.safe_dump(doc, sort_keys=False))
     out = tmp_path / "out"
-    result = run_isph("sweep", study, "-o", out, "--jobs", "1", "--threads", "1", "--quiet", cwd=tmp_path, timeout=300)
+    result = run_isph("sweep", study, "-o", out, "--jobs", "1", "--threads", "1", "--quiet", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     ids = [f"sample={i:03d}" for i in range(8)]
     assert sorted(p.parent.name for p in out.glob("runs/*/run.nc")) == ids
@@ -125,8 +125,7 @@ def test_a_tiny_sampled_sweep_runs_end_to_end_and_the_report_writes_the_uq_table
         config = yaml.safe_load((out / "runs" / cid / "config.yaml").read_text())
         assert config["numerics"]["shifting"] == shifting[i]
 
-    report = run_isph("report", out, "--csv", tmp_path / "uq.csv", "--plots", tmp_path / "plots", cwd=tmp_path,
-                      timeout=300)
+    report = run_isph("report", out, "--csv", tmp_path / "uq.csv", "--plots", tmp_path / "plots", cwd=tmp_path)
     assert report.returncode == 0, report.stderr
     assert "Saltelli design, N = 2, k = 2: 8 runs" in report.stdout
     with open(tmp_path / "uq.csv") as fh:
@@ -148,6 +147,6 @@ def test_a_tiny_sampled_sweep_runs_end_to_end_and_the_report_writes_the_uq_table
     for name in ("uq_scatter.png", "uq_sensitivity.png"):
         assert (tmp_path / "plots" / name).stat().st_size > 10_000
     # the study file alone gives the same statistics
-    again = run_isph("report", out / "study.nc", "--csv", tmp_path / "again.csv", cwd=tmp_path, timeout=300)
+    again = run_isph("report", out / "study.nc", "--csv", tmp_path / "again.csv", cwd=tmp_path)
     assert again.returncode == 0, again.stderr
     assert (tmp_path / "again_uq.csv").read_text() == (tmp_path / "uq_uq.csv").read_text()
