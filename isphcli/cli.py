@@ -311,10 +311,13 @@ def validate(
         for case in loaded.cases:
             sys.stdout.write(f"--- # case {case.case_id}, config_hash {config_hash(case.config)}\n")
             sys.stdout.write(resolved_yaml(case.config))
+        # the YAML is block-buffered when piped: out first, or the status lands in the middle of a line of it
+        sys.stdout.flush()
         print(f"ok: {path}: study {loaded.name!r}, {len(loaded.cases)} case(s) from {loaded.base_path}: "
               + ", ".join(c.case_id for c in loaded.cases), file=sys.stderr)
     else:
         sys.stdout.write(resolved_yaml(loaded))
+        sys.stdout.flush()
         groups = ", ".join(f"{k} = {v:.6g}" for k, v in loaded.dimensionless_groups().items())
         n = len(loaded.bodies)
         bodies = "no bodies" if n == 0 else "1 body" if n == 1 else f"{n} bodies"
@@ -376,7 +379,7 @@ def sweep(
 @app.command()
 def report(
     paths: List[str] = typer.Argument(..., metavar="PATH...", help="run files, study files or sweep directories"),
-    csv_path: Optional[str] = typer.Option(None, "--csv", metavar="FILE", help="write the table as CSV"),
+    csv_path: Optional[str] = typer.Option(None, "--csv", metavar="FILE", help="write the table as CSV (its directory is created)"),
     plots: Optional[str] = typer.Option(None, "--plots", metavar="DIR", help="write the figures as PNG into DIR"),
     sample_time: Optional[float] = typer.Option(None, "--sample-time", metavar="T",
                                                 help="time at which the table is read (default: the study's sample_time)"),
@@ -397,8 +400,8 @@ def report(
             parent = Path(target).parent if option == "--csv" else Path(target)
             if option == "--csv" and Path(target).is_dir():
                 raise ConfigError(f"--csv {target}", "", "is a directory; give a file name such as table1.csv")
-            if option == "--csv" and not parent.is_dir():
-                raise ConfigError(f"--csv {target}", "", f"the directory {parent} does not exist")
+            if option == "--csv" and parent.exists() and not parent.is_dir():
+                raise ConfigError(f"--csv {target}", "", f"{parent} is a file; give a directory for the table")
             if option == "--plots" and parent.exists() and not parent.is_dir():
                 raise ConfigError(f"--plots {target}", "", "is a file; give a directory")
         try:
@@ -423,6 +426,7 @@ def report(
             print(rep.text_table(index_columns, index, keys=head + ["parameter"]))
         try:
             if csv_path:
+                Path(csv_path).parent.mkdir(parents=True, exist_ok=True)  # as --plots creates its directory
                 rep.write_csv(Path(csv_path), columns, rows)
                 print(f"isph report: {len(rows)} row(s) -> {csv_path}", file=sys.stderr)
                 if uq is not None:

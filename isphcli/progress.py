@@ -16,6 +16,7 @@ from rich.progress import BarColumn, Progress, TextColumn
 from rich.table import Table
 
 from .config.models import CaseConfig
+from .output.info import resolution_label
 from .record import ProgressInfo, RunRecord
 
 
@@ -89,6 +90,26 @@ class RunReporter:
         self._progress: Progress | None = None
         self._task = None
         self._end = "?"
+        self._base: ProgressInfo | None = None  # the first report, after the first (compiling) step
+
+    def eta_s(self, info: ProgressInfo) -> float:
+        """Remaining wall time from the rate since the first report, which comes after the first step: that
+        step compiles the solver (a minute and more), and counting it put the first ETAs ten times too high.
+        Unknown (nan) at the first report itself."""
+        if info.fraction >= 1.0:
+            return 0.0
+        if self._base is None:
+            self._base = info
+            return float("nan")
+        spent, done = info.elapsed_s - self._base.elapsed_s, info.fraction - self._base.fraction
+        return spent * (1.0 - info.fraction) / done if done > 0 and spent >= 0 else float("nan")
+
+    def rate(self, info: ProgressInfo) -> float:
+        """Particle-steps per second since the first report (the run's own average before it)."""
+        base = self._base
+        if base is None or base is info or info.elapsed_s <= base.elapsed_s:
+            return info.particle_steps_per_s
+        return info.particles * (info.step - base.step) / (info.elapsed_s - base.elapsed_s)
 
     def _line(self, text: str) -> None:
         self.console.print(text, markup=False, highlight=False, soft_wrap=True)
@@ -100,7 +121,7 @@ class RunReporter:
         count = f"{n:,} particles, " if n is not None else ""
         self._line(f"isph run: {config.case.value} from {config_path}: {count}t_end = {config.time.end:g}, "
                    f"scheme {config.numerics.scheme.value}, λ_μ = {config.numerics.viscosity_ratio:g}, "
-                   f"D/Δx = {config.numerics.resolution:g} -> {output_path}")
+                   f"{resolution_label(config)}/Δx = {config.numerics.resolution:g} -> {output_path}")
         if not self.live:
             return
         table = Table(title="set-up", title_justify="left", show_header=False, box=None, pad_edge=False)
@@ -136,18 +157,19 @@ class RunReporter:
         return False
 
     def update(self, info: ProgressInfo) -> None:
+        eta, rate = format_duration(self.eta_s(info)), _rate(self.rate(info))
         if self.lines and info.fraction >= self._next_line - 1e-12:
             while self._next_line <= info.fraction + 1e-12:
                 self._next_line += self.LINE_EVERY
             self._line(f"isph run: {100 * info.fraction:3.0f} %  t = {info.time:.4g} / {info.end_time:g}, "
-                       f"step {info.step:,}, dt {info.dt:.3g}, {_rate(info.particle_steps_per_s)} particle-steps/s, "
-                       f"ETA {format_duration(info.eta_s)}")
+                       f"step {info.step:,}, dt {info.dt:.3g}, {rate} particle-steps/s, "
+                       f"ETA {eta}")
         if self._progress is None:
             return
         self._progress.update(
             self._task, description="running", completed=info.fraction,
             t=f"{info.time:.4g}", end=f"{info.end_time:g}", step=f"{info.step:,}", dt=f"{info.dt:.3g}",
-            rate=_rate(info.particle_steps_per_s), eta=format_duration(info.eta_s),
+            rate=rate, eta=eta,
         )
         self._progress.refresh()
 

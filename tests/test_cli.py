@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import os
 import signal
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 import xarray as xr
 from typer.testing import CliRunner
 
-from tests.isph_testing import REPO, SMALL_CASE, run_isph, synthetic_record
+from tests.isph_testing import HANG_GUARD_S, REPO, SMALL_CASE, run_isph, synthetic_record
 from isphcli.cli import app
 from isphcli.config.identity import resolved_yaml
 from isphcli.config.loading import load_case
@@ -200,6 +202,31 @@ def test_validate_set_applies_to_every_case_of_a_study(tmp_path, case_file):
     result = run_isph("validate", study, "--set", "numerics.scheme=WAM", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert result.stdout.count("scheme: WAM") == 2 and "scheme: WHM" not in result.stdout
+
+
+def test_validate_prints_its_status_after_the_yaml_on_a_line_of_its_own(tmp_path):
+    # piped, standard output is block-buffered (PYTHONUNBUFFERED unset): a study's YAML spans several blocks
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}
+    env["PYTHONPATH"] = str(REPO) + os.pathsep + env.get("PYTHONPATH", "")
+    both = subprocess.run([sys.executable, "-m", "isphcli.cli", "validate", str(REPO / "studies" / "table1.yaml")],
+                          cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                          timeout=HANG_GUARD_S)
+    assert both.returncode == 0, both.stdout
+    lines = both.stdout.splitlines()
+    assert len(both.stdout) > 8192  # more than one buffer
+    assert lines[-1].startswith("ok: ") and sum("ok: " in line for line in lines) == 1, lines[-3:]
+
+
+def test_report_csv_creates_its_directory(tmp_path, case_file):
+    run = write_run_file(synthetic_record(), load_case(case_file()), tmp_path / "r.nc")
+    target = tmp_path / "new" / "deeper" / "t.csv"
+    result = CliRunner().invoke(app, ["report", str(run), "--csv", str(target)])
+    assert result.exit_code == 0, result.output
+    assert target.read_text().splitlines()[0].startswith("case")
+    (tmp_path / "plain").write_text("a file")
+    blocked = CliRunner().invoke(app, ["report", str(run), "--csv", str(tmp_path / "plain" / "t.csv")])
+    assert blocked.exit_code == 2
+    assert "--csv" in blocked.output and "is a file; give a directory" in blocked.output
 
 
 # -------------------------------------------------------------------- every shipped config and study

@@ -33,6 +33,12 @@ def _duration(seconds) -> str:
         return "?"
 
 
+def resolution_label(config) -> str:
+    """What numerics.resolution counts per Δx: D (a disc's diameter), A (an ellipse's major axis), else L."""
+    shapes = {b.shape.value for b in config.bodies}
+    return {frozenset({"disc"}): "D", frozenset({"ellipse"}): "A"}.get(frozenset(shapes), "L")
+
+
 def describe(path: str | os.PathLike) -> str:
     """The summary text of the run file at ``path``; ``RunFileError`` naming the file if it is not one."""
     from ..config.loading import read_resolved
@@ -58,7 +64,7 @@ def describe(path: str | os.PathLike) -> str:
             periodic = [axis for axis, on in (("x", dom.periodic_x), ("y", dom.periodic_y)) if on]
             add(f"  domain      {_num(dom.width)} × {_num(dom.height)}"
                 + (f", periodic in {' and '.join(periodic)}" if periodic else ", walls all round")
-                + f"; {'D' if config.bodies else 'L'}/Δx = {_num(num.resolution)}, h/Δx = {_num(num.h_ratio)}")
+                + f"; {resolution_label(config)}/Δx = {_num(num.resolution)}, h/Δx = {_num(num.h_ratio)}")
             add(f"  scheme      {num.scheme.value}, λ_μ = {_num(num.viscosity_ratio)}, viscous {num.viscous.value}, "
                 f"CFL ξ = {_num(num.cfl)}, shifting ε = {_num(num.shifting)}, pressure {num.pressure_solver.value}")
             groups = config.dimensionless_groups()

@@ -42,3 +42,21 @@ def test_info_of_bad_files_exits_2(tmp_path):
         assert result.exit_code == 2
         assert str(path) in result.output and expected in result.output
         assert "Traceback" not in result.output
+
+
+def test_info_names_the_reference_length_of_the_bodies(tmp_path):
+    from isphcli.config.loading import load_case
+    from isphcli.output.runfile import write_run_file
+    from tests.isph_testing import SMALL_CASE, synthetic_record
+
+    ellipse = SMALL_CASE.replace("    diameter: 1\n", "    diameter: 1\n    shape: ellipse\n    aspect_ratio: 2\n")
+    mixed = SMALL_CASE.replace("    center: [2, 6]\n", "    center: [2, 6]\n  - name: e\n    shape: ellipse\n"
+                               "    aspect_ratio: 2\n    center: [2, 3]\n")
+    for text, bodies, label in ((SMALL_CASE, ("disc",), "D/Δx = 8"), (ellipse, ("disc",), "A/Δx = 8"),
+                                (mixed, ("disc", "e"), "L/Δx = 8")):
+        (tmp_path / "case.yaml").write_text(text)
+        path = write_run_file(synthetic_record(bodies=bodies), load_case(tmp_path / "case.yaml"), tmp_path / "r.nc")
+        result = runner.invoke(app, ["info", str(path)])
+        assert result.exit_code == 0, result.output
+        domain = next(line for line in result.output.splitlines() if line.strip().startswith("domain"))
+        assert label in domain, domain
