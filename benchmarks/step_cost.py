@@ -133,7 +133,7 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
 
     def viscous_pass():
         pc.viscous_force(P.x, P.y, solver.box, C.first, C.count, C.neighbour, C.dwr, solver.s.eta2, solver.vol, solver.a_tr, solver.mu,
-                         solver.s.mu_base, solver.s.viscous_form, solver.band_omega, P.u, P.v, solver.wall_axis,
+                         solver.s.mu_base, solver.s.viscous_form, solver.band_omega, solver.body_of, P.u, P.v, solver.wall_axis,
                          solver.wall_plane,
                          solver.s.beta_max, solver.visc_x, solver.visc_y)
 

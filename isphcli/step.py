@@ -331,7 +331,7 @@ class StepSolver:
             pc.correction_tensor_and_viscous_force(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
                                                    self.s.by_moment, self.a_inv, self.a_tr, self.singular, self.mu,
                                                    self.s.mu_base, self.s.viscous_form, self.band_omega,
-                                                   self.p.u, self.p.v,
+                                                   self.body_of, self.p.u, self.p.v,
                                                    self.wall_axis, self.wall_plane, self.s.beta_max, self.visc_x,
                                                    self.visc_y)
         else:
@@ -359,7 +359,7 @@ class StepSolver:
         if not self.s.implicit:
             rho_min = float(self.rho.min())
             mu_max = float(self.mu.max())
-            if self.s.stress_form:
+            if self.s.viscous_form != op.VISCOUS_LAPLACIAN:  # the bodies' inner pairs are central in both
                 mu_max = self.s.mu_base + (1.0 + 2.0 / op.DIM) * (mu_max - self.s.mu_base)
             limits.append(rho_min * self.s.h * self.s.h * self.s.reynolds / mu_max)
         elif not limits:
@@ -371,15 +371,20 @@ class StepSolver:
             dt = min(dt, self.s.dt_max)
         return dt
 
-    def _build_matrix(self, kappa, x, y):
-        """The graph Laplacian of κ over the pair cache, at the positions x, y of the last ``refresh_fields``."""
+    def _build_matrix(self, kappa, x, y, body_relative=False):
+        """The graph Laplacian of κ over the pair cache, at the positions x, y of the last ``refresh_fields``;
+        ``body_relative``: of the body-relative form's pair viscosities instead (κ = μ)."""
         C = self.pairs
         nnz = C.nnz
         capacity = pc.grown_capacity(self.mat_data.shape[0], nnz)
         if capacity != self.mat_data.shape[0]:
             self.mat_data = np.zeros(capacity)
-        pc.assemble_laplacian_matrix(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, kappa,
-                                     self.mat_data)
+        if body_relative:
+            pc.assemble_body_relative_matrix(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2,
+                                             self.vol, kappa, self.s.mu_base, self.body_of, self.mat_data)
+        else:
+            pc.assemble_laplacian_matrix(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
+                                         kappa, self.mat_data)
         return sp.csr_matrix((self.mat_data[:nnz], C.neighbour[:nnz], C.indptr), shape=(self.n, self.n))
 
     def _place_bodies(self, ref_x, ref_y, theta, x, y):
@@ -567,24 +572,26 @@ class StepSolver:
         (Eq. 21, implicit; θ = 1 backward Euler). In the stress form L_μ is the base viscosity's Laplacian on
         each component plus the excess viscosity's 2×2-block coupling of the components."""
         P = self.p
-        G = self._build_matrix(self.mu_base_field if self.s.stress_form else self.mu, px, py)
+        relative = self.s.viscous_form == op.VISCOUS_BODY_RELATIVE
+        G = self._build_matrix(self.mu_base_field if self.s.stress_form else self.mu, px, py, body_relative=relative)
         C = self.pairs
         integ.viscous_system(G.data, G.indptr, G.indices, self.dirichlet, self.rho, self.vol, self.a_tr, self.s.reynolds,
                         dt, self.s.viscous_theta, P.u, P.v, self.gx_eff, self.gy_eff, P.u, P.v, px, py,
                         self.wall_axis, self.wall_plane, self.s.beta_max, self.rhs_u, self.rhs_v)
-        if self.s.viscous_form == op.VISCOUS_BODY_RELATIVE:
+        if relative:
             pc.add_band_rotation(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.mu,
-                                 self.s.mu_base, self.band_omega, self.dirichlet, self.rhs_u, self.rhs_v)
+                                 self.s.mu_base, self.band_omega, self.body_of, self.dirichlet, self.rhs_u, self.rhs_v)
         coupled = False
-        if self.s.stress_form:
+        if self.s.stress_form or relative:
             C, K = self.pairs, self.coupling
             K.nnz = pc.coupling_row_pointers(C.first, C.count, C.neighbour, self.mu, self.s.mu_base,
-                                             self.dirichlet, K.indptr)
+                                             self.s.viscous_form, self.body_of, self.dirichlet, K.indptr)
             if K.nnz:
                 coupled = True
                 K.ensure(pc.grown_capacity(K.capacity, K.nnz))
                 pc.assemble_coupling(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.mu,
-                                     self.s.mu_base, self.dirichlet, self.s.viscous_theta, P.u, P.v, K.indptr, K.indices,
+                                     self.s.mu_base, self.s.viscous_form, self.body_of, self.dirichlet,
+                                     self.s.viscous_theta, P.u, P.v, K.indptr, K.indices,
                                      K.xx, K.xy, K.yy, self.rhs_u, self.rhs_v)
         self.us += P.u  # the warm start: uⁿ plus the increment ``_viscous_warm_start`` left in us, vs
         self.vs += P.v
@@ -612,7 +619,8 @@ class StepSolver:
                     w *= theta
                     w += now
             pc.viscous_force(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.a_tr,
-                             self.mu, self.s.mu_base, self.s.viscous_form, self.band_omega, wu, wv, self.wall_axis,
+                             self.mu, self.s.mu_base, self.s.viscous_form, self.band_omega, self.body_of, wu, wv,
+                             self.wall_axis,
                              self.wall_plane, self.s.beta_max, self.visc_x, self.visc_y)
             B = self.bodies
             for k in np.nonzero(self.held)[0]:

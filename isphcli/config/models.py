@@ -385,12 +385,12 @@ class Numerics(_Strict):
 
     @model_validator(mode="after")
     def _coupled_viscous_solve_is_available(self):
-        if (self.viscous_form is ViscousForm.stress and self.viscous is ViscousIntegration.implicit
+        if (self.viscous_form is not ViscousForm.laplacian and self.viscous is ViscousIntegration.implicit
                 and self.viscous_preconditioner == "amg" and self.viscosity_ratio != 1.0):
             raise ValueError(
-                "numerics.viscous_preconditioner: 'amg' does not solve the coupled system of "
-                "numerics.viscous_form 'stress' with a viscosity contrast; allowed values: stiff_block, diagonal "
-                "(or set numerics.viscous_form: laplacian)"
+                f"numerics.viscous_preconditioner: 'amg' does not solve the coupled system of "
+                f"numerics.viscous_form '{self.viscous_form.value}' with a viscosity contrast; allowed values: "
+                f"stiff_block, diagonal (or set numerics.viscous_form: laplacian)"
             )
         return self
 

@@ -76,16 +76,26 @@ def wall_extrapolation(xi, yi, xj, yj, wall_axis_j, wall_plane_j, beta_max):
 
 
 @njit(cache=True, inline="always")
+def pair_form(form, body_i, body_j):
+    """The form of one pair's term: the body-relative form takes a pair inside one body (``body_i == body_j ≥ 0``,
+    the particles' bodies, −1 for none) in the stress form, whose excess is zero for any rigid motion, the body's
+    new rate included; the rotation term, whose Ω is lagged, then acts on the band alone."""
+    if form == VISCOUS_BODY_RELATIVE and body_i >= 0 and body_i == body_j:
+        return VISCOUS_STRESS
+    return form
+
+
+@njit(cache=True, inline="always")
 def viscous_pair(volume_j, mu_i, mu_j, mu_base, form, lap_k, beta, dx, dy, du, dv, omega_ij):
     """One pair's term of the viscous force, before the 2d/tr a_i scale, in the form ``form``.
 
     ``VISCOUS_LAPLACIAN`` (Eq. 14): V_j μ_ij F_ij β u_ij. ``VISCOUS_STRESS``, the divergence of τ = μ(∇u + ∇uᵀ) of
     Eq. (3): the base viscosity μ_b = min(μ_f, μ_s) in the same form, and the excess μ_ij − μ_b in the central form
     (d + 2) V_j (μ_ij − μ_b) F_ij (e_ij·u_ij) e_ij, zero for any rigid motion pair by pair (u_ij ⊥ e_ij).
-    ``VISCOUS_BODY_RELATIVE``: the Laplacian form with its excess taken on the velocity relative to the band's
-    rigid rotation, V_j F_ij [μ_ij β u_ij − (μ_ij − μ_b)(Ω_ij × r_ij)], zero for a rigid motion at the body's
-    own rate Ω_ij (``omega_ij``, the pair's mean of ``rigid.band_angular_velocity``). β, the wall extrapolation,
-    enters the velocity differences only (docs/method.md, **Viscous term**)."""
+    ``VISCOUS_BODY_RELATIVE``, on the band's pairs (``pair_form``): the Laplacian form with its excess taken on the
+    velocity relative to the band's rigid rotation, V_j F_ij [μ_ij β u_ij − (μ_ij − μ_b)(Ω_ij × r_ij)], zero for a
+    rigid motion at the body's rate Ω_ij (``omega_ij``, the pair's mean of ``rigid.band_angular_velocity``). β,
+    the wall extrapolation, enters the velocity differences only (docs/method.md, **Viscous term**)."""
     mu_ij = harmonic_mean(mu_i, mu_j)
     if form != VISCOUS_STRESS:
         c = volume_j * mu_ij * lap_k * beta

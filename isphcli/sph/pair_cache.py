@@ -21,7 +21,8 @@ from numba import njit, prange
 
 from .kernels import QUINTIC_SUPPORT, cubic_w, quintic_dwdr, quintic_w
 from .neighbors import minimum_image
-from .operators import DIM, ETA2_FACTOR, _store_inverse, harmonic_mean, viscous_pair, wall_extrapolation
+from .operators import (DIM, ETA2_FACTOR, VISCOUS_BODY_RELATIVE, VISCOUS_STRESS, _store_inverse, harmonic_mean, pair_form,
+                        viscous_pair, wall_extrapolation)
 
 
 def grown_capacity(capacity: int, need: int) -> int:
@@ -216,8 +217,8 @@ def correction_tensor(x, y, box, start, count, neighbour, dwr, eta2, volume, by_
 
 @njit(cache=True, parallel=True)
 def correction_tensor_and_viscous_force(x, y, box, start, count, neighbour, dwr, eta2, volume, by_moment, a_inv,
-                                        a_trace, singular, mu, mu_base, form, band_omega, u, v, wall_axis,
-                                        wall_plane, beta_max, out_x, out_y):
+                                        a_trace, singular, mu, mu_base, form, band_omega, body_of, u, v,
+                                        wall_axis, wall_plane, beta_max, out_x, out_y):
     """``correction_tensor`` (Eq. 17) and ``viscous_force`` (Eq. 14) in one pass over the cache: the
     viscous sum needs tr a_i only as a final scale."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
@@ -241,8 +242,8 @@ def correction_tensor_and_viscous_force(x, y, box, start, count, neighbour, dwr,
             beta = 1.0
             if not own_wall:
                 beta = wall_extrapolation(x[i], y[i], x[j], y[j], wall_axis[j], wall_plane[j], beta_max)
-            fx, fy = viscous_pair(volume[j], mu[i], mu[j], mu_base, form, lap_k, beta, dx, dy,
-                                  u[i] - u[j], v[i] - v[j], 0.5 * (band_omega[i] + band_omega[j]))
+            fx, fy = viscous_pair(volume[j], mu[i], mu[j], mu_base, pair_form(form, body_of[i], body_of[j]), lap_k,
+                                  beta, dx, dy, u[i] - u[j], v[i] - v[j], 0.5 * (band_omega[i] + band_omega[j]))
             sx += fx
             sy += fy
         _store_inverse(i, axx, axy, ayy, moment, by_moment, a_inv, a_trace, singular)
@@ -252,10 +253,10 @@ def correction_tensor_and_viscous_force(x, y, box, start, count, neighbour, dwr,
 
 
 @njit(cache=True, parallel=True)
-def viscous_force(x, y, box, start, count, neighbour, dwr, eta2, volume, a_trace, mu, mu_base, form, band_omega, u, v,
-                  wall_axis, wall_plane, beta_max, out_x, out_y):
-    """The viscous force of Eq. (14), in the form ``form`` (``operators.viscous_pair``; ``band_omega``: the band's
-    angular velocity of the body-relative form, read by no other); wall
+def viscous_force(x, y, box, start, count, neighbour, dwr, eta2, volume, a_trace, mu, mu_base, form, band_omega, body_of,
+                  u, v, wall_axis, wall_plane, beta_max, out_x, out_y):
+    """The viscous force of Eq. (14), in the form ``form`` (``operators.viscous_pair``; ``band_omega`` and
+    ``body_of``, the band's angular velocity and each particle's body, are read by the body-relative form alone); wall
     neighbours carry the velocity extrapolated through the wall (``operators.wall_extrapolation``)."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
     for i in prange(x.shape[0]):
@@ -269,8 +270,8 @@ def viscous_force(x, y, box, start, count, neighbour, dwr, eta2, volume, a_trace
             if not own_wall:
                 beta = wall_extrapolation(x[i], y[i], x[j], y[j], wall_axis[j], wall_plane[j], beta_max)
             lap_k = laplacian_factor(dwr[k], dx * dx + dy * dy, eta2)
-            fx, fy = viscous_pair(volume[j], mu[i], mu[j], mu_base, form, lap_k, beta, dx, dy,
-                                  u[i] - u[j], v[i] - v[j], 0.5 * (band_omega[i] + band_omega[j]))
+            fx, fy = viscous_pair(volume[j], mu[i], mu[j], mu_base, pair_form(form, body_of[i], body_of[j]), lap_k,
+                                  beta, dx, dy, u[i] - u[j], v[i] - v[j], 0.5 * (band_omega[i] + band_omega[j]))
             sx += fx
             sy += fy
         scale = 2.0 * DIM / a_trace[i]
@@ -352,6 +353,35 @@ def assemble_laplacian_matrix(x, y, box, first, count, neighbour, dwr, eta2, vol
         data[first[i] - 1] = diag
 
 
+@njit(cache=True, parallel=True)
+def assemble_body_relative_matrix(x, y, box, first, count, neighbour, dwr, eta2, volume, mu, mu_base, body_of, data):
+    """``assemble_laplacian_matrix`` of the body-relative form's velocity operator: κ_ij = μ_ij (Eq. 16) on the band's
+    pairs, μ_b on a pair inside one body, whose excess ``assemble_coupling`` adds in the central form
+    (``operators.pair_form``)."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    for i in prange(count.shape[0]):
+        diag = 0.0
+        for k in range(first[i], first[i] + count[i]):
+            j = neighbour[k]
+            dx, dy = _displacement(x, y, i, j, len_x, len_y, per_x, per_y)
+            lap_k = laplacian_factor(dwr[k], dx * dx + dy * dy, eta2)
+            inside = body_of[i] >= 0 and body_of[i] == body_of[j]
+            kappa = mu_base if inside else harmonic_mean(mu[i], mu[j])
+            kij = -volume[i] * volume[j] * kappa * lap_k
+            data[k] = -kij
+            diag += kij
+        data[first[i] - 1] = diag
+
+
+@njit(cache=True, inline="always")
+def _central_excess(form, mu_i, mu_j, mu_base, body_i, body_j):
+    """The excess viscosity a pair carries in the central form: every excess pair of the stress form, the pairs
+    inside one body of the body-relative form (``operators.pair_form``); 0 otherwise."""
+    if pair_form(form, body_i, body_j) != VISCOUS_STRESS:
+        return 0.0
+    return harmonic_mean(mu_i, mu_j) - mu_base
+
+
 class CouplingMatrix:
     """The excess-viscosity part of the implicit stress-form viscous operator: per pair a 2×2 block
     B_ij = θ K_ij e_ij e_ijᵀ with K_ij = −(d + 2) V_i V_j (μ_ij − μ_b) F_ij ≥ 0, stored as CSR (diagonal first
@@ -377,13 +407,13 @@ class CouplingMatrix:
 
 
 @njit(cache=True, parallel=True)
-def _coupling_row_lengths(start, count, neighbour, mu, mu_base, dirichlet, lengths):
+def _coupling_row_lengths(start, count, neighbour, mu, mu_base, form, body_of, dirichlet, lengths):
     for i in prange(count.shape[0]):
         c = 0
         if not dirichlet[i]:
             for k in range(start[i], start[i] + count[i]):
                 j = neighbour[k]
-                if harmonic_mean(mu[i], mu[j]) > mu_base:
+                if _central_excess(form, mu[i], mu[j], mu_base, body_of[i], body_of[j]) > 0.0:
                     c += 1
             if c > 0:
                 c += 1
@@ -391,11 +421,11 @@ def _coupling_row_lengths(start, count, neighbour, mu, mu_base, dirichlet, lengt
 
 
 @njit(cache=True)
-def coupling_row_pointers(start, count, neighbour, mu, mu_base, dirichlet, indptr):
-    """Row pointers of the coupling: the diagonal and one entry per excess pair, in rows that are not
-    Dirichlet (walls, held bodies). Returns the number of entries."""
+def coupling_row_pointers(start, count, neighbour, mu, mu_base, form, body_of, dirichlet, indptr):
+    """Row pointers of the coupling: the diagonal and one entry per central excess pair (``_central_excess``), in
+    rows that are not Dirichlet (walls, held bodies). Returns the number of entries."""
     n = count.shape[0]
-    _coupling_row_lengths(start, count, neighbour, mu, mu_base, dirichlet, indptr[1:])
+    _coupling_row_lengths(start, count, neighbour, mu, mu_base, form, body_of, dirichlet, indptr[1:])
     indptr[0] = 0
     for i in range(n):
         indptr[i + 1] += indptr[i]
@@ -403,8 +433,8 @@ def coupling_row_pointers(start, count, neighbour, mu, mu_base, dirichlet, indpt
 
 
 @njit(cache=True, parallel=True)
-def assemble_coupling(x, y, box, start, count, neighbour, dwr, eta2, volume, mu, mu_base, dirichlet, theta, u, v,
-                      indptr, indices, cxx, cxy, cyy, rhs_u, rhs_v):
+def assemble_coupling(x, y, box, start, count, neighbour, dwr, eta2, volume, mu, mu_base, form, body_of, dirichlet, theta,
+                      u, v, indptr, indices, cxx, cxy, cyy, rhs_u, rhs_v):
     """Fill the coupling blocks θ B_ij (``CouplingMatrix``) of the θ-method system of Eq. (21) and update its
     right side: a Dirichlet neighbour's known velocity moves there, and with θ < 1 the explicit part
     −(1 − θ) Σ_j B_ij (u_i − u_j) of the current velocity is added."""
@@ -424,7 +454,7 @@ def assemble_coupling(x, y, box, start, count, neighbour, dwr, eta2, volume, mu,
         pos = row + 1
         for k in range(start[i], start[i] + count[i]):
             j = neighbour[k]
-            excess = harmonic_mean(mu[i], mu[j]) - mu_base
+            excess = _central_excess(form, mu[i], mu[j], mu_base, body_of[i], body_of[j])
             if excess <= 0.0:
                 continue
             dx, dy = _displacement(x, y, i, j, len_x, len_y, per_x, per_y)
@@ -460,13 +490,13 @@ def assemble_coupling(x, y, box, start, count, neighbour, dwr, eta2, volume, mu,
 
 
 @njit(cache=True, parallel=True)
-def add_band_rotation(x, y, box, start, count, neighbour, dwr, eta2, volume, mu, mu_base, band_omega, dirichlet,
-                      rhs_u, rhs_v):
+def add_band_rotation(x, y, box, start, count, neighbour, dwr, eta2, volume, mu, mu_base, band_omega, body_of,
+                      dirichlet, rhs_u, rhs_v):
     """The body-relative form's rotation term on the right side of the implicit system of Eq. (21): with the
     Laplacian matrix of the full μ on the left, Σ_j K^e_ij (Ω_ij × r_ij), K^e_ij = −V_i V_j (μ_ij − μ_b) F_ij ≥ 0,
-    the excess pairs' part of that matrix applied to the band's rigid rotation (Ω_ij lagged, from the last
-    projection), so that a rigid motion at Ω_ij feels no excess (``operators.viscous_pair``). Antisymmetric pair
-    by pair: it adds no momentum."""
+    the band's excess pairs' part of that matrix (``assemble_body_relative_matrix``) applied to the band's rigid
+    rotation (Ω_ij lagged, from the last projection), so that a rigid motion at Ω_ij feels no excess
+    (``operators.viscous_pair``). Antisymmetric pair by pair: it adds no momentum."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
     for i in prange(count.shape[0]):
         if dirichlet[i]:
@@ -475,6 +505,8 @@ def add_band_rotation(x, y, box, start, count, neighbour, dwr, eta2, volume, mu,
         bv = 0.0
         for k in range(start[i], start[i] + count[i]):
             j = neighbour[k]
+            if pair_form(VISCOUS_BODY_RELATIVE, body_of[i], body_of[j]) != VISCOUS_BODY_RELATIVE:
+                continue
             excess = harmonic_mean(mu[i], mu[j]) - mu_base
             if excess <= 0.0:
                 continue

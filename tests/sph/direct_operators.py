@@ -6,7 +6,8 @@ these as its oracles and for the analytic checks of the operators."""
 from numba import njit, prange
 
 from isphcli.sph.neighbors import separation
-from isphcli.sph.operators import DIM, harmonic_mean, laplacian_pair_factor, viscous_pair, wall_extrapolation
+from isphcli.sph.operators import (DIM, harmonic_mean, laplacian_pair_factor, pair_form, viscous_pair,
+                                   wall_extrapolation)
 
 
 @njit(cache=True, parallel=True)
@@ -25,8 +26,8 @@ def laplacian(x, y, box, start, index, h, volume, a_trace, kappa, f, out):
 
 
 @njit(cache=True, parallel=True)
-def viscous_force(x, y, box, start, index, h, volume, a_trace, mu, mu_base, form, band_omega, u, v, wall_axis,
-                  wall_plane, beta_max, out_x, out_y):
+def viscous_force(x, y, box, start, index, h, volume, a_trace, mu, mu_base, form, band_omega, body_of, u, v,
+                  wall_axis, wall_plane, beta_max, out_x, out_y):
     """The viscous force for both velocity components (Eq. 14, operator of Eq. 15), in the form ``form``
     (``viscous_pair``); wall neighbours carry the velocity extrapolated through the wall
     (``wall_extrapolation``)."""
@@ -43,8 +44,9 @@ def viscous_force(x, y, box, start, index, h, volume, a_trace, mu, mu_base, form
             beta = 1.0
             if not own_wall:
                 beta = wall_extrapolation(x[i], y[i], x[j], y[j], wall_axis[j], wall_plane[j], beta_max)
-            fx, fy = viscous_pair(volume[j], mu[i], mu[j], mu_base, form, laplacian_pair_factor(r, h), beta,
-                                  dx, dy, u[i] - u[j], v[i] - v[j], 0.5 * (band_omega[i] + band_omega[j]))
+            fx, fy = viscous_pair(volume[j], mu[i], mu[j], mu_base, pair_form(form, body_of[i], body_of[j]),
+                                  laplacian_pair_factor(r, h), beta, dx, dy, u[i] - u[j], v[i] - v[j],
+                                  0.5 * (band_omega[i] + band_omega[j]))
             sx += fx
             sy += fy
         scale = 2.0 * DIM / a_trace[i]

@@ -28,14 +28,17 @@ def _field(make_lattice, make_neighbours, n=30, h_ratio=1.0, jitter=0.2):
     return x, y, box, nl, h, vol, tr, interior
 
 
-def _viscous(x, y, box, nl, h, vol, tr, mu, u, v, stress, form=None, omega=0.0):
+def _viscous(x, y, box, nl, h, vol, tr, mu, u, v, stress, form=None, omega=0.0, body_of=None):
     N = x.size
     fx, fy = np.empty(N), np.empty(N)
     no_wall = np.full(N, -1, np.int64)
     if form is None:
         form = op.VISCOUS_STRESS if stress else op.VISCOUS_LAPLACIAN
     band_omega = np.broadcast_to(np.asarray(omega, float), (N,)).copy()
-    oracle.viscous_force(x, y, box, nl.start, nl.index, h, vol, tr, mu, float(mu.min()), form, band_omega, u, v, no_wall,
+    if body_of is None:
+        body_of = np.full(N, -1, np.int64)
+    oracle.viscous_force(x, y, box, nl.start, nl.index, h, vol, tr, mu, float(mu.min()), form, band_omega, body_of, u,
+                         v, no_wall,
                      np.zeros(N), 8.0, fx, fy)
     return fx, fy
 
@@ -93,15 +96,17 @@ def test_stress_form_tends_to_the_divergence_of_the_viscous_stress(make_lattice,
 @pytest.mark.parametrize("ratio", [1.0, 10.0, 100.0, 1000.0])
 def test_body_relative_form_leaves_a_body_and_fluid_turning_together_alone(make_lattice, make_neighbours, ratio,
                                                                           jitter):
-    """A rigid motion turning at the band's own rate Ω, across a jump of μ from 1 to λ_μ: the body-relative form
-    gives the force of the base viscosity alone (μ ≡ 1) to round-off, while at Ω = 0 in the band it is the
-    Laplacian form, which resists the rotation with a force of order λ_μ."""
+    """A rigid motion turning at the band's own rate Ω, across a jump of μ from 1 to λ_μ (the viscous side a body's
+    particles): the body-relative form gives the force of the base viscosity alone (μ ≡ 1) to round-off, while
+    at Ω = 0 in the band and no body it is the Laplacian form, which resists the rotation with a force of order
+    λ_μ."""
     x, y, box, nl, h, vol, tr, interior = _field(make_lattice, make_neighbours, jitter=jitter)
     mu = np.where(x < 0.43, 1.0, ratio)
+    body_of = np.where(x < 0.43, -1, 0).astype(np.int64)
     omega, (cx, cy), (U, V) = 0.7, (0.4, 0.55), (0.3, -1.1)
     u = U - omega * (y - cy)
     v = V + omega * (x - cx)
-    rx, ry = _viscous(x, y, box, nl, h, vol, tr, mu, u, v, None, op.VISCOUS_BODY_RELATIVE, omega)
+    rx, ry = _viscous(x, y, box, nl, h, vol, tr, mu, u, v, None, op.VISCOUS_BODY_RELATIVE, omega, body_of)
     bx, by = _viscous(x, y, box, nl, h, vol, tr, np.ones_like(mu), u, v, stress=False)
     scale = ratio * omega / h
     m = interior
@@ -113,6 +118,30 @@ def test_body_relative_form_leaves_a_body_and_fluid_turning_together_alone(make_
     assert np.array_equal(still_x, lx) and np.array_equal(still_y, ly)
     if ratio > 1.0:
         assert np.abs(np.hypot(lx - bx, ly - by)[m]).max() > 0.05 * (ratio - 1.0) * omega / h
+
+
+@pytest.mark.parametrize("jitter", [0.0, 0.2])
+def test_body_relative_form_lets_a_body_change_its_rate_of_turn(make_lattice, make_neighbours, jitter):
+    """Inside a body the body-relative form is the stress form: a rigid rotation at a rate other than the band's
+    lagged Ω (here 0) gets no excess force on the particles whose support lies within the body, so the penalty
+    viscosity does not hold a body to its last rate. Across the outline the band resists the change, with a
+    force of order its own excess μ_ij − μ_b < μ_f (the harmonic mean of μ_f and λ_μ μ_f is below 2μ_f), not λ_μ."""
+    x, y, box, nl, h, vol, tr, interior = _field(make_lattice, make_neighbours, jitter=jitter)
+    ratio = 1000.0
+    inside = x >= 0.43
+    mu = np.where(inside, ratio, 1.0)
+    body_of = np.where(inside, 0, -1).astype(np.int64)
+    omega, (cx, cy) = 0.7, (0.7, 0.5)
+    u = -omega * (y - cy)
+    v = omega * (x - cx)
+    rx, ry = _viscous(x, y, box, nl, h, vol, tr, mu, u, v, None, op.VISCOUS_BODY_RELATIVE, 0.0, body_of)
+    bx, by = _viscous(x, y, box, nl, h, vol, tr, np.ones_like(mu), u, v, stress=False)
+    scale = ratio * omega / h
+    deep = interior & (x > 0.43 + 3 * h + 0.3 / 30)  # every neighbour a body particle, jitter included
+    band = interior & (np.abs(x - 0.43) < h)
+    assert np.abs(np.hypot(rx - bx, ry - by)[deep]).max() < 1e-12 * scale
+    band_force = np.abs(np.hypot(rx - bx, ry - by)[band]).max()
+    assert 0.1 * omega / h < band_force < 2.0 * omega / h  # measured 0.92 ω/h
 
 
 def test_body_relative_form_adds_no_momentum(make_lattice, make_neighbours):
