@@ -61,7 +61,8 @@ BAD_INPUT = [
      ["case.yaml:11", "bodies.0", "bodies.1", "overlap", "cross by 0.4",
       "smallest allowed distance between their outlines is one particle spacing, Δx = 0.125"]),
     ("ellipse-too-thin", _edit("    diameter: 1\n", "    diameter: 1\n    shape: ellipse\n    aspect_ratio: 3\n"), [],
-     ["case.yaml:11", "bodies.0", "minor axis", "= 2.67", "at least 4 particles", "numerics.resolution ≥ 12"]),
+     ["case.yaml:11", "bodies.0", "2.67 particles across its minor axis", "at least 4 particles",
+      "numerics.resolution ≥ 12"]),
     ("missing-config", None, [], ["case.yaml", "no such file"]),
     ("empty-config", "", [], ["case.yaml", "empty"]),
     ("study-given-to-run", "base: other.yaml\nvary: {numerics.scheme: [WHM]}\n", [],
@@ -227,6 +228,17 @@ def test_report_csv_creates_its_directory(tmp_path, case_file):
     blocked = CliRunner().invoke(app, ["report", str(run), "--csv", str(tmp_path / "plain" / "t.csv")])
     assert blocked.exit_code == 2
     assert "--csv" in blocked.output and "is a file; give a directory" in blocked.output
+
+
+def test_the_own_case_page_shows_its_example_config_and_the_messages_validate_gives():
+    page = (REPO / "docs" / "own_case.md").read_text(encoding="utf-8")
+    example = REPO / "docs" / "examples" / "ellipse_shear.yaml"
+    assert f"```yaml\n{example.read_text(encoding='utf-8')}```" in page
+    assert CliRunner().invoke(app, ["validate", str(example)]).exit_code == 0
+    for override in ("numerics.resolution=6", "bodies.0.center=[4,0.3]"):
+        result = run_isph("validate", "docs/examples/ellipse_shear.yaml", "--set", override, cwd=REPO)
+        assert result.returncode == 2
+        assert f"--set {override}\n{result.stderr}" in page, result.stderr
 
 
 # -------------------------------------------------------------------- every shipped config and study

@@ -111,11 +111,11 @@ def body_problems(config) -> str | None:
         a, b = body.semi_axes
         across = 2.0 * b / dx
         if across < MIN_PARTICLES_ACROSS - 1e-9:
-            what = ("diameter" if a == b else
-                    f"minor axis (diameter / aspect_ratio = {_fmt(2 * b)}), its smallest dimension,")
-            return (f"bodies.{k} ({body.name}): {what} × numerics.resolution = {across:.3g}; at least "
-                    f"{MIN_PARTICLES_ACROSS} particles across it are needed: numerics.resolution ≥ "
-                    f"{_fmt(MIN_PARTICLES_ACROSS / (2.0 * b))}")
+            what = (f"diameter ({_fmt(2 * b)}" if a == b else
+                    f"minor axis, its smallest dimension (diameter / aspect_ratio = {_fmt(2 * b)}")
+            return (f"bodies.{k} ({body.name}): {across:.3g} particles across its {what} × numerics.resolution "
+                    f"{config.numerics.resolution:g}); at least {MIN_PARTICLES_ACROSS} particles across it are "
+                    f"needed: numerics.resolution ≥ {_fmt(MIN_PARTICLES_ACROSS / (2.0 * b))}")
     for i, bi in enumerate(config.bodies):
         for j in range(i + 1, len(config.bodies)):
             bj = config.bodies[j]

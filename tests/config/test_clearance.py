@@ -104,7 +104,8 @@ def test_particles_are_counted_across_the_minor_axis(case_file):
         load_case(case_file(SMALL_CASE.replace("  - name: disc\n    diameter: 1\n    center: [2, 6]\n", body)
                             .replace("resolution: 8", "resolution: 6")))
     message = str(err.value)
-    for expected in ("bodies.0 (e)", "minor axis", "= 3;", "at least 4 particles", "numerics.resolution ≥ 8"):
+    for expected in ("bodies.0 (e)", "3 particles across its minor axis", "aspect_ratio = 0.5 × numerics.resolution 6",
+                     "at least 4 particles across it", "numerics.resolution ≥ 8"):
         assert expected in message, message
 
 
