@@ -213,7 +213,8 @@ def run(
 ) -> None:
     """Run one simulation and write its run file (NetCDF-4)."""
     from .output import checkpoint as ckpt
-    from .output.stream import RunFileStream
+    from .output.stream import RunFileStream, after_write_failure
+    from .record import WRITE_FAILED, FrameSinkError, resumable
 
     try:
         if config is None and resume is None:
@@ -283,8 +284,14 @@ def run(
         stream.close()
         print(_abandoned_message(checkpoint_path, resume, stream.part), file=sys.stderr)
         raise typer.Exit(130) from None
+    except FrameSinkError as exc:  # raised only when the run file could not be started: nothing computed
+        kept = f"; the checkpoint {resume} is as it was" if resume is not None else ""
+        print(f"isph run: could not start the run file {exc}; nothing was computed{kept}", file=sys.stderr)
+        raise typer.Exit(EXIT_FAILED) from None
     reporter.finish(record, written)
-    if written is not None and record.status != "interrupted":
+    if record.status.startswith(WRITE_FAILED):
+        reporter.note(f"isph run: {after_write_failure(out_path, written, checkpoint_path)}")
+    elif written is not None and not resumable(record.status):
         # complete, or failed (a resumed run would fail the same way): the checkpoint beside the run file
         # is spent; one given to --resume from elsewhere is left where it is
         checkpoint_path.unlink(missing_ok=True)

@@ -94,7 +94,24 @@ class RunRecord:
 
 
 class FrameSinkError(OSError):
-    """A sink could not write (disk full, file removed); the run stops with what it has."""
+    """A sink could not write (disk full, file removed); the run stops with what it has.
+
+    ``filename``: the file; ``strerror``: the cause in words (no space left, quota, I/O error)."""
+
+    def __str__(self) -> str:
+        if self.filename is not None and self.strerror:
+            return f"{self.filename}: {self.strerror}"
+        return super().__str__()
+
+
+# The status prefix of a run stopped because a write failed (the disk, not the physics): unlike other
+# failures it is continued from its checkpoint once the cause is fixed, so the checkpoint is kept.
+WRITE_FAILED = "failed: could not write"
+
+
+def resumable(status: str) -> bool:
+    """Whether a run that ended with ``status`` keeps its checkpoint to be continued (stopped, or a write failed)."""
+    return status == "interrupted" or status.startswith(WRITE_FAILED)
 
 
 class FrameSink:

@@ -16,7 +16,7 @@ import numpy as np
 
 from .cases.builders import Setup, build
 from .config.models import CaseConfig
-from .record import FrameSink, FrameSinkError, KeepFrames, ProgressInfo, RunRecord
+from .record import WRITE_FAILED, FrameSink, FrameSinkError, KeepFrames, ProgressInfo, RunRecord
 from .step import SimulationUnstable, StepSolver
 
 TIME_EPS = 1e-9
@@ -80,6 +80,48 @@ def _sample(record: RunRecord, solver: StepSolver, t: float, dt: float, sink: Fr
     sink.sample(record)
 
 
+class _CheckpointUnwritable(Exception):
+    """The checkpoint could not be written (``cause``: why, in words); an earlier one is left whole."""
+
+    def __init__(self, path, exc: OSError):
+        super().__init__(f"{path}: {exc.strerror or exc}")
+
+
+class _Guarded(FrameSink):
+    """The run's sink, with its first ``FrameSinkError`` kept in ``error`` instead of raised, so that the
+    step that met it completes its bookkeeping and the run can stop with a consistent checkpoint. From then
+    on nothing more is written; the frame whose write failed, and any after it, go into the record (the
+    checkpoint then holds them, and ``frames_streamed`` counts only frames on disk)."""
+
+    def __init__(self, sink: FrameSink):
+        self.sink = sink
+        self.error: FrameSinkError | None = None
+
+    def start(self, record, resumed=False):
+        self.sink.start(record, resumed)
+
+    def frame(self, record, *fields):
+        if self.error is None:
+            try:
+                return self.sink.frame(record, *fields)
+            except FrameSinkError as exc:
+                self.error = exc
+        KeepFrames().frame(record, *fields)
+
+    def sample(self, record):
+        self._call(self.sink.sample, record)
+
+    def sync(self, record):
+        self._call(self.sink.sync, record)
+
+    def _call(self, method, record):
+        if self.error is None:
+            try:
+                method(record)
+            except FrameSinkError as exc:
+                self.error = exc
+
+
 def _frame(record: RunRecord, solver: StepSolver, t: float, sink: FrameSink) -> None:
     P = solver.p
     record.frame_time.append(t)
@@ -105,8 +147,10 @@ def run_simulation(
     checkpoint (of the same config) instead of starting at t = 0 (``isphcli.output.checkpoint``): a path, or a
     checkpoint already loaded and checked against ``config`` (so that it is read once). ``setup``: the
     case's initial particles when the caller built them already (``build_setup``). ``sink`` receives the
-    particle frames (default ``KeepFrames``: in the record's lists); a ``FrameSinkError`` from it stops the
-    run as failed, with what was written until then (one from ``sink.start`` is raised: nothing was computed).
+    particle frames (default ``KeepFrames``: in the record's lists). A ``FrameSinkError`` from it (or an
+    ``OSError`` writing a checkpoint) stops the run with status ``failed: could not write ...`` (``WRITE_FAILED``)
+    after writing a checkpoint at ``checkpoint_path`` where it can, to continue once the cause is fixed; one
+    from ``sink.start`` is raised: nothing was computed.
     """
     from .output import checkpoint as ckpt
 
@@ -116,7 +160,7 @@ def run_simulation(
     tcfg = config.time
     end = tcfg.end
     frames = config.output.particle_frames
-    sink = sink if sink is not None else KeepFrames()
+    sink = _Guarded(sink if sink is not None else KeepFrames())
     if resume_from is not None:
         if isinstance(resume_from, ckpt.Checkpoint):
             state = resume_from
@@ -140,7 +184,7 @@ def run_simulation(
         t = 0.0
         step = 0
         sink.start(record)
-        _sample(record, solver, t, solver.time_step(), sink)
+        _sample(record, solver, t, solver.time_step(), sink)  # a write error here stops the loop at once
         if frames:
             _frame(record, solver, t, sink)
         next_sample = tcfg.interval
@@ -162,11 +206,20 @@ def run_simulation(
                               first_projection=first_projection)
         record.steps = step
         sink.sync(record)  # the checkpoint counts the frames streamed so far: they must be on disk
-        ckpt.save_checkpoint(solver, t, step, record, checkpoint_path, loop=loop,
-                             config_yaml=ckpt.resolved_text(config), config_hash=ckpt.state_hash(config))
+        try:
+            ckpt.save_checkpoint(solver, t, step, record, checkpoint_path, loop=loop,
+                                 config_yaml=ckpt.resolved_text(config), config_hash=ckpt.state_hash(config))
+        except OSError as exc:
+            raise _CheckpointUnwritable(checkpoint_path, exc) from exc
 
+    def write_failed(what: str, exc: BaseException) -> str:
+        return f"{WRITE_FAILED} {what}: {exc} (t = {t:.6g}, step {step})"
+
+    checkpoint_error = None
     try:
         while t < end - TIME_EPS:
+            if sink.error is not None:
+                break
             if should_stop is not None and should_stop():
                 record.status = "interrupted"
                 checkpoint_now()
@@ -212,29 +265,38 @@ def run_simulation(
                 elapsed = wall_before + now - wall0
                 progress(ProgressInfo(t, end, step, dt, P.count, elapsed, P.count * step / max(elapsed, 1e-12),
                                       int(solver.pressure_iterations)))
-            if checkpoint_every_s is not None and now - last_checkpoint >= checkpoint_every_s:
+            if checkpoint_every_s is not None and now - last_checkpoint >= checkpoint_every_s \
+                    and sink.error is None:
                 checkpoint_now()
                 last_checkpoint = time.perf_counter()
-        if record.status == "running":
+        if sink.error is not None:
+            record.status = write_failed("the run file", sink.error)
+            try:  # the sink is not synced (it writes nothing more): the checkpoint counts the frames on disk
+                checkpoint_now()
+            except _CheckpointUnwritable as exc:
+                checkpoint_error = exc
+        elif record.status == "running":
             record.status = "completed"
     except SimulationUnstable as exc:
         record.status = f"failed: {exc} (t = {t:.6g}, step {step})"
-    except FrameSinkError as exc:
-        record.status = f"failed: could not write the run file: {exc} (t = {t:.6g}, step {step})"
+    except _CheckpointUnwritable as exc:  # an earlier checkpoint, if any, is whole
+        record.status = write_failed("the checkpoint", exc)
     except KeyboardInterrupt:
         record.status = "interrupted"
+    if checkpoint_error is not None:
+        record.status += f"; no checkpoint written: {checkpoint_error}"
     record.steps = step
     record.wall_time_s = wall_before + time.perf_counter() - wall0
     if first_step_s is not None and second_step_s is not None:
         record.compile_time_s = max(0.0, first_step_s - second_step_s)
-    try:
-        if (not record.time or record.time[-1] < t - TIME_EPS) and not record.status.startswith("failed"):
-            _sample(record, solver, t, dt, sink)
-        if frames and (not record.frame_time or record.frame_time[-1] < t - TIME_EPS) \
-                and not record.status.startswith("failed"):
-            _frame(record, solver, t, sink)
-    except FrameSinkError as exc:
-        record.status = f"failed: could not write the run file: {exc} (t = {t:.6g}, step {step})"
+    if (not record.time or record.time[-1] < t - TIME_EPS) and not record.status.startswith("failed"):
+        _sample(record, solver, t, dt, sink)
+    if frames and (not record.frame_time or record.frame_time[-1] < t - TIME_EPS) \
+            and not record.status.startswith("failed"):
+        _frame(record, solver, t, sink)
+    if sink.error is not None and not record.status.startswith("failed"):
+        # the record holds the whole run; a stopped run's checkpoint was written before this last sample
+        record.status = write_failed("the run file", sink.error)
     record.phase_times_s = dict(solver.timer.totals)
     record.attrs.update({
         "neighbour_builds": solver.nl.builds,

@@ -18,6 +18,7 @@ after the checkpoint, then goes on appending.
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import tempfile
 import time
@@ -37,6 +38,38 @@ PART_SUFFIX = ".part"
 PARTIAL = "partial"  # the status of a file still being written (or left by a killed run)
 SAMPLE_CHUNK = 512  # samples per HDF5 chunk: a flush rewrites one small chunk, not one per sample
 _WRITE_ERRORS = (OSError, RuntimeError)  # netCDF4 reports HDF5 failures (disk full) as RuntimeError
+
+
+PROBE_BYTES = 1 << 20
+_PLAIN_CAUSES = (errno.ENOSPC, errno.EDQUOT, errno.EIO, errno.EROFS)  # the system's own word: no probe needed
+
+
+def _probe(directory: Path) -> str | None:
+    """The file system's answer to writing a small file in ``directory``: its error in words, or None."""
+    try:
+        fd, name = tempfile.mkstemp(dir=directory, prefix=".isph-probe.", suffix=".tmp")
+        try:
+            os.write(fd, bytes(PROBE_BYTES))
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+            os.unlink(name)
+    except OSError as exc:
+        return exc.strerror or str(exc)
+    return None
+
+
+def write_error(path: Path, exc: BaseException) -> FrameSinkError:
+    """A ``FrameSinkError`` naming ``path`` and the cause of ``exc`` (no space left, quota, I/O error)."""
+    if isinstance(exc, FrameSinkError):
+        return exc
+    errno_ = exc.errno if isinstance(exc, OSError) else None
+    said = (exc.strerror or os.strerror(errno_)) if errno_ else str(exc)
+    if errno_ in _PLAIN_CAUSES:
+        return FrameSinkError(errno_, said, str(path))
+    # HDF5 reports a full disk as "NetCDF: HDF error", or as EACCES when it creates a file: ask the file system
+    cause = _probe(Path(path).parent)
+    return FrameSinkError(errno_, f"{cause} ({said})" if cause else said, str(path))
 
 
 def part_path_for(path: str | os.PathLike) -> Path:
@@ -257,14 +290,15 @@ class RunFileStream(FrameSink):
         try:
             self._file = self._build(self.part, record)
         except _WRITE_ERRORS as exc:
-            raise FrameSinkError(f"{self.part}: {exc}") from exc
+            raise write_error(self.part, exc) from exc
 
     def _build(self, target: Path, record: RunRecord, current: _RunFile | None = None) -> _RunFile:
         """A new file at ``target`` with the record's samples and its frames: those on disk (the first ones
         of ``current``, or of the resume source), then those in memory."""
         from .checkpoint import CheckpointError
 
-        n = current.frames if current is not None else record.frames_streamed
+        # a frame whose write failed is kept in the record (simulation.py): the file's whole frames up to it
+        n = min(current.frames, record.frames_streamed) if current is not None else record.frames_streamed
         source = None
         if n:
             source = current.nc if current is not None else _readable(self.resume_source(record))
@@ -286,7 +320,7 @@ class RunFileStream(FrameSink):
             kept = (record.particle_x, record.particle_y, record.particle_u, record.particle_v, record.particle_p)
             if self.config.output.particle_frames:
                 for k, fields in enumerate(zip(*kept)):  # frames of a record that kept them in memory
-                    new.add_frame(float(record.frame_time[n + k]), fields)
+                    new.add_frame(float(record.frame_time[record.frames_streamed + k]), fields)
             for values in kept:
                 values.clear()
             new.add_samples(record)
@@ -310,21 +344,21 @@ class RunFileStream(FrameSink):
             self._file.add_frame(float(record.frame_time[-1]), (x, y, u, v, p))
             self._flush(record)
         except _WRITE_ERRORS as exc:
-            raise FrameSinkError(f"{self.part}: {exc}") from exc
+            raise write_error(self.part, exc) from exc
 
     def sample(self, record) -> None:
         if time.monotonic() - self._last_sync >= self.sync_every_s:
             try:
                 self._flush(record)
             except _WRITE_ERRORS as exc:
-                raise FrameSinkError(f"{self.part}: {exc}") from exc
+                raise write_error(self.part, exc) from exc
 
     def sync(self, record) -> None:
         try:
             self._flush(record)
             _fsync(self.part)  # a checkpoint follows, fsynced: it must not count frames a power cut could lose
         except _WRITE_ERRORS as exc:
-            raise FrameSinkError(f"{self.part}: {exc}") from exc
+            raise write_error(self.part, exc) from exc
 
     def _flush(self, record) -> None:
         self._file.add_samples(record)
@@ -347,7 +381,9 @@ class RunFileStream(FrameSink):
                 self.start(record)
             f = self._file
             f.add_samples(record, final=True)
-            if not f.whole():  # a write cut short (an interrupt between two variables): drop the partial row
+            # a write cut short (an interrupt between two variables: drop the partial row), or frames kept in
+            # the record because their write failed
+            if not f.whole() or (record.particle_x and f.frames < len(record.frame_time)):
                 self._file = self._build(self.part, record, current=f)
                 f.close()
                 f = self._file
@@ -357,7 +393,7 @@ class RunFileStream(FrameSink):
             os.replace(self.part, self.path)
             f.close()
         except _WRITE_ERRORS as exc:
-            raise FrameSinkError(f"{self.path}: {exc}") from exc
+            raise write_error(self.path, exc) from exc
         return self.path
 
     def rescue(self, record: RunRecord, path: str | os.PathLike) -> Path:
@@ -371,12 +407,16 @@ class RunFileStream(FrameSink):
             source, opened = _readable(self.part), True
         try:
             n = min(self._file.frames if self._file is not None else 0,
-                    len(source.dimensions["frame"]) if source is not None else 0)
+                    len(source.dimensions["frame"]) if source is not None else 0, record.frames_streamed)
+            kept = (record.particle_x, record.particle_y, record.particle_u, record.particle_v, record.particle_p)
             with atomic_path(path, suffix=".nc.tmp") as tmp:
                 new = _RunFile(tmp, record, self.config)
                 try:
                     if n:
                         new.copy_frames(source, n)
+                    if n == record.frames_streamed:  # then the frames whose write failed, kept in the record
+                        for k, fields in enumerate(zip(*kept)):
+                            new.add_frame(float(record.frame_time[n + k]), fields)
                     new.add_samples(record, final=True)
                     new.set_attributes(run_attributes(record, self.config))
                 finally:
@@ -395,4 +435,20 @@ class RunFileStream(FrameSink):
                 pass
 
 
-__all__ = ["RunFileStream", "part_path_for", "PART_SUFFIX", "PARTIAL"]
+def after_write_failure(path: str | os.PathLike, written: Path | None, checkpoint: Path) -> str:
+    """What a run stopped by a failed write (``record.WRITE_FAILED``) left, and how to continue it."""
+    kept = []
+    if written is not None:
+        kept.append(f"the run file {written} (everything the run had)")
+    part = part_path_for(path)
+    if part.exists():
+        kept.append(f"the partial run file {part}")
+    if checkpoint.exists():
+        kept.append(f"the checkpoint {checkpoint}")
+        how = f"fix the cause (free space, quota, the device), then continue with: isph run --resume {checkpoint}"
+    else:
+        how = "no checkpoint could be written: fix the cause (free space, quota, the device), then run it again"
+    return f"kept: {'; '.join(kept) if kept else 'nothing'}; {how}"
+
+
+__all__ = ["RunFileStream", "part_path_for", "write_error", "after_write_failure", "PART_SUFFIX", "PARTIAL"]

@@ -40,6 +40,7 @@ from ..config.identity import config_hash, resolved_yaml, run_identity, stored_s
 from ..config.models import CaseConfig
 from ..config.study import Study
 from ..output.atomic import write_text_atomic
+from ..record import WRITE_FAILED, FrameSinkError, resumable
 from .assemble import assemble_study, sample_metadata
 from .layout import CONFIG_FILE, RUN_FILE, SUMMARY_FILE, read_summary, summary_path
 
@@ -198,12 +199,23 @@ def run_case(case_dir, resolved_yaml_text: str, *, threads: int | dict | None = 
                 summary["run_file"] = str(case_dir / RUN_FILE)
             except Exception as write_exc:
                 summary["note"] = f"no run file written: {write_exc}"
+                if stream is not None:
+                    stream.close()
         return summary
-    stream.finish(record)
-    if record.status == "completed" or record.status.startswith("failed"):
-        checkpoint.unlink(missing_ok=True)  # a failed case starts afresh next time
     summary.update(status=record.status, steps=int(record.steps), wall_time_s=float(record.wall_time_s),
                    final_time=float(record.time[-1]) if record.time else None, run_file=str(case_dir / RUN_FILE))
+    try:
+        stream.finish(record)
+    except FrameSinkError as exc:  # the disk is still full: what was written stays in run.nc.part
+        stream.close()  # else HDF5 holds it open in this worker, and the case's next run cannot recreate it
+        summary.update(run_file=None, note=f"run file not finished: {exc}")
+    if not resumable(record.status):
+        checkpoint.unlink(missing_ok=True)  # a failed case starts afresh next time
+    if record.status.startswith(WRITE_FAILED):
+        summary["kept"] = [str(p) for p in (case_dir / RUN_FILE, stream.part, checkpoint) if p.exists()]
+        how = ("fix the cause (free space, quota, the device), then run the sweep again: the case continues from "
+               + ("its checkpoint" if checkpoint.exists() else "the start"))
+        summary["note"] = f"{summary['note']}; {how}" if summary.get("note") else how
     return summary
 
 
@@ -393,6 +405,8 @@ class SweepMonitor:
         self.line(f"isph sweep: {case_id}: {summary.get('status')}"
                   + (f" ({steps:,} steps, {format_duration(summary.get('wall_time_s'))}{extra})" if steps else "")
                   + f"; {self.text().removeprefix('isph sweep: ')}")
+        if summary.get("kept") is not None:  # a write failed: say what is left and how to go on
+            self.line(f"isph sweep: {case_id}: kept: {', '.join(summary['kept']) or 'nothing'}; {summary.get('note')}")
 
 
 # ------------------------------------------------------------------------------------------ the sweep
@@ -425,7 +439,10 @@ def _write_summary(out_dir: Path, study: Study, cases: dict) -> None:
         "updated": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "cases": cases,
     }
-    write_text_atomic(summary_path(out_dir), json.dumps(doc, indent=2, default=str) + "\n")
+    try:
+        write_text_atomic(summary_path(out_dir), json.dumps(doc, indent=2, default=str) + "\n")
+    except OSError as exc:  # the run files are what matters; the next write (or rerun) brings the summary back
+        print(f"isph sweep: could not write {summary_path(out_dir)}: {exc.strerror or exc}", file=sys.stderr)
 
 
 def sweep(study: Study, out_dir: Path, *, jobs: int | None = None, scheduler: str | None = None,
