@@ -16,7 +16,7 @@ from rich.progress import BarColumn, Progress, TextColumn
 from rich.table import Table
 
 from .config.models import CaseConfig
-from .output.info import resolution_label
+from .output.info import divergence_summary, resolution_label
 from .record import ProgressInfo, RunRecord
 
 
@@ -91,6 +91,7 @@ class RunReporter:
         self._task = None
         self._end = "?"
         self._base: ProgressInfo | None = None  # the first report, after the first (compiling) step
+        self._config: CaseConfig | None = None
 
     def eta_s(self, info: ProgressInfo) -> float:
         """Remaining wall time from the rate since the first report, which comes after the first step: that
@@ -117,6 +118,7 @@ class RunReporter:
     # -- start
     def start(self, *, config_path: Path, config: CaseConfig, setup: dict, output_path: Path) -> None:
         self._end = f"{config.time.end:g}"
+        self._config = config
         n = total_particles(setup)
         count = f"{n:,} particles, " if n is not None else ""
         self._line(f"isph run: {config.case.value} from {config_path}: {count}t_end = {config.time.end:g}, "
@@ -181,10 +183,15 @@ class RunReporter:
     def finish(self, record: RunRecord, output_path: Path | None) -> None:
         where = str(output_path) if output_path else "NOT WRITTEN"
         rate = particle_steps_per_s(record)
+        divergence = (divergence_summary(record.time, record.max_divergence, self._config)
+                      if self._config is not None else None)
         if not self.live:
             self._line(f"isph run: {record.status}: {record.steps:,} steps, wall {format_duration(record.wall_time_s)}"
                        f" (compile {format_duration(record.compile_time_s)}), {_rate(rate)} particle-steps/s; "
                        f"{final_positions(record)} -> {where}")
+            if divergence is not None:
+                self._line(f"isph run: ∇·u: {divergence[0]}" + (" (docs/render.md, Incompressibility)"
+                                                                 if divergence[1] else ""))
             return
         table = Table(title="result", title_justify="left", show_header=False, box=None, pad_edge=False)
         table.add_column(style="bold")
@@ -201,6 +208,11 @@ class RunReporter:
             if record.time:
                 table.add_row(f"{name} final", f"x = {record.body_x[-1][k]:.5f}, y = {record.body_y[-1][k]:.5f}, "
                                                f"u = {record.body_u[-1][k]:.5f}, v = {record.body_v[-1][k]:.5f}")
+        if divergence is not None:
+            table.add_row("∇·u", divergence[0])
         table.add_row("run file", where)
         self.console.print(table)
+        if divergence is not None and divergence[1]:
+            self._line("isph run: ∇·u above the warning threshold: the pressure projection leaves the flow "
+                       "compressible here (docs/render.md, Incompressibility)")
 

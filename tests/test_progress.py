@@ -44,3 +44,20 @@ def test_the_start_line_names_an_ellipse_s_major_axis(case_file, tmp_path):
     RunReporter(console=Console(file=out, width=300)).start(config_path=tmp_path / "case.yaml", config=config,
                                                             setup={"particles": 10}, output_path=tmp_path / "x.nc")
     assert "A/Δx = 8" in out.getvalue() and "D/Δx" not in out.getvalue()
+
+
+def test_the_end_line_reports_the_divergence_and_warns(case_file, tmp_path):
+    from isphcli.config.loading import load_case
+    from tests.isph_testing import SMALL_CASE, synthetic_record
+
+    config = load_case(case_file(SMALL_CASE))
+    for divergence, warned in (([0.0, 0.2, 0.04], True), ([0.0, 0.02, 0.04], False)):
+        record = synthetic_record(n_samples=3)
+        record.max_divergence = divergence
+        out = io.StringIO()
+        reporter = RunReporter(console=Console(file=out, width=300))
+        reporter.start(config_path=tmp_path / "case.yaml", config=config, setup={}, output_path=tmp_path / "x.nc")
+        reporter.finish(record, tmp_path / "x.nc")
+        line = out.getvalue().strip().splitlines()[-1]
+        assert line.startswith("isph run: ∇·u: max |∇·u| ") and "of U/L = 1" in line, line
+        assert ("WARNING: above 5 %" in line) is warned, line

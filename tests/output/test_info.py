@@ -60,3 +60,30 @@ def test_info_names_the_reference_length_of_the_bodies(tmp_path):
         assert result.exit_code == 0, result.output
         domain = next(line for line in result.output.splitlines() if line.strip().startswith("domain"))
         assert label in domain, domain
+
+
+def test_info_reports_the_divergence_against_the_flow_s_rate_and_warns_above_the_threshold(tmp_path):
+    from isphcli.config.loading import load_case
+    from isphcli.output.info import DIVERGENCE_WARNING
+    from isphcli.output.runfile import write_run_file
+    from tests.isph_testing import SMALL_CASE, synthetic_record
+
+    assert DIVERGENCE_WARNING == 0.05  # the value docs/render.md states
+    shear = SMALL_CASE.replace("  gravity: [0, -1]\n", "  gravity: [0, 0]\n  wall_velocity_bottom: -1\n"
+                               "  wall_velocity_top: 1\n")  # γ̇ = 2/8
+    (tmp_path / "shear.yaml").write_text(shear)
+    (tmp_path / "still.yaml").write_text(SMALL_CASE)
+    loud = synthetic_record()
+    loud.max_divergence = [0.5, 0.1, 0.05, 0.08, 0.02]  # the first, the initial field, is left out
+    quiet = synthetic_record()
+    quiet.max_divergence = [0.5, 0.01, 0.005, 0.0125, 0.0]
+    lines = {}
+    for name, record, config in (("loud", loud, "shear.yaml"), ("quiet", quiet, "shear.yaml"),
+                                 ("still", synthetic_record(), "still.yaml")):
+        path = write_run_file(record, load_case(tmp_path / config), tmp_path / f"{name}.nc")
+        result = runner.invoke(app, ["info", str(path)])
+        assert result.exit_code == 0, result.output
+        lines[name] = next(line for line in result.output.splitlines() if line.strip().startswith("∇·u"))
+    assert "max |∇·u| 0.1 = 40 % of γ̇ = 0.25, mean over samples 0.0625 = 25 %; WARNING: above 5 %" in lines["loud"]
+    assert "0.0125 = 5 % of γ̇ = 0.25" in lines["quiet"] and "WARNING" not in lines["quiet"]
+    assert "1e-06 = 0.0001 % of U/L = 1" in lines["still"] and "WARNING" not in lines["still"]
