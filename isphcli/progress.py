@@ -16,7 +16,7 @@ from rich.progress import BarColumn, Progress, TextColumn
 from rich.table import Table
 
 from .config.models import CaseConfig
-from .output.info import divergence_summary, resolution_label
+from .output.summary import divergence_summary, resolution_label
 from .record import ProgressInfo, RunRecord
 
 

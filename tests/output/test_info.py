@@ -64,7 +64,7 @@ def test_info_names_the_reference_length_of_the_bodies(tmp_path):
 
 def test_info_reports_the_divergence_against_the_flow_s_rate_and_warns_above_the_threshold(tmp_path):
     from isphcli.config.loading import load_case
-    from isphcli.output.info import DIVERGENCE_WARNING
+    from isphcli.output.summary import DIVERGENCE_WARNING
     from isphcli.output.runfile import write_run_file
     from tests.isph_testing import SMALL_CASE, synthetic_record
 
