@@ -18,7 +18,7 @@ from tests.isph_testing import REPO, run_isph
 def test_ddd_quick_runs_a_few_steps_with_its_gap_diagnostics(tmp_path):
     out = tmp_path / "ddd.nc"
     result = run_isph("run", REPO / "configs" / "ddd_quick.yaml", "-o", out, "--quiet", "--threads", "1",
-                      "--set", "time.max_steps=6", "--set", "time.interval=0.5", cwd=tmp_path, timeout=300)
+                      "--set", "time.max_steps=6", "--set", "time.interval=0.5", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     with read_run_file(out) as ds:
         assert ds.attrs["status"] == "completed" and ds.attrs["steps"] == 6

@@ -48,17 +48,53 @@ def test_disc_held_in_a_rigidly_rotating_fluid_feels_no_viscous_torque():
     assert abs(base) < 0.05 * stokes  # measured 0.030: the Laplacian's error at the ring-lattice interface
 
 
-@pytest.fixture(scope="module")
-def shear_rates():
+def _two_disc_forces(form, ratio, omega=0.8, centre=(3.0, 3.0)):
+    """Viscous force on every particle with two discs (D = 1, D/Δx = 10) a tenth of a diameter apart, held moving
+    as parts of one rigid rotation about ``centre`` with the fluid around them."""
+    cx, cy = centre
+    discs = []
+    for k, (bx, by) in enumerate([(2.45, 3.0), (3.55, 3.0)]):
+        discs.append(dict(name=f"disc{k}", diameter=1.0, center=[bx, by], motion="fixed",
+                          velocity=[-omega * (by - cy), omega * (bx - cx)], angular_velocity=omega))
+    cfg = load("sdd", domain__width=6.0, domain__height=6.0, bodies=discs, numerics__resolution=10,
+               numerics__viscosity_ratio=ratio, numerics__viscous_form=form, physics__gravity=[0.0, 0.0])
+    setup = build(cfg)
+    P = setup.particles
+    P.u[:] = -omega * (P.y - cy)
+    P.v[:] = omega * (P.x - cx)
+    solver = StepSolver(cfg, setup)
+    solver.nl.update(P.x, P.y)
+    solver.update_band_rotation(P.x, P.y)
+    solver.refresh_fields(P.x, P.y, with_viscous_force=True)
+    return solver.visc_x.copy(), solver.visc_y.copy(), P.phase == SOLID
+
+
+def test_two_discs_turning_with_the_fluid_between_them_feel_no_excess_viscosity():
+    """Pairs across two bodies' bands and between the bodies: with everything in one rigid rotation the
+    body-relative form at λ_μ = 1000 gives the force of the uniform viscosity on every particle, to round-off; the
+    Laplacian form brakes the rotation."""
+    rx, ry, solid = _two_disc_forces("body_relative", 1000.0)
+    bx, by, _ = _two_disc_forces("laplacian", 1.0)
+    lx, ly, _ = _two_disc_forces("laplacian", 1000.0)
+    scale = 1000.0 * 0.8 * 10
+    assert np.abs(np.hypot(lx - bx, ly - by)).max() > 0.05 * scale
+    assert np.abs(np.hypot(rx - bx, ry - by)).max() < 1e-11 * scale
+
+
+@pytest.fixture(scope="module", params=["stress", "body_relative"])
+def shear_rates(request):
     out = {}
     for ratio in (10, 100, 1000):
-        rec = run_simulation(load("sdr", numerics__viscosity_ratio=ratio, **SHEAR))
+        rec = run_simulation(load("sdr", numerics__viscosity_ratio=ratio, numerics__viscous_form=request.param,
+                                  **SHEAR))
         assert rec.status == "completed", rec.status
         out[ratio] = np.asarray(rec.body_omega)[-1, 0] / 0.5
     return out
 
 
 def test_free_disc_in_shear_turns_at_a_rate_independent_of_the_viscosity_ratio(shear_rates):
+    """Both forms that leave a rigid motion alone: the stress form everywhere, the body-relative form inside the
+    body (its band's term is relative to the body's own, lagged, rate)."""
     rates = shear_rates
     print("ω/γ̇ at t = 1:", rates)
     assert -0.5 < rates[100] < -0.35  # turning with the shear's vorticity (clockwise), below the Stokes 1/2

@@ -11,13 +11,11 @@ import pytest
 from isphcli.output.runfile import read_run_file
 from tests.isph_testing import REPO, run_isph
 
-pytest.importorskip("isphcli.simulation", reason="the solver is not in this tree")
-
 
 def test_sed_quick_runs_a_few_steps_and_reports(tmp_path):
     out = tmp_path / "sed.nc"
     result = run_isph("run", REPO / "configs" / "sed_quick.yaml", "-o", out, "--quiet", "--threads", "1",
-                      "--set", "time.max_steps=12", "--set", "time.interval=0.1", cwd=tmp_path, timeout=300)
+                      "--set", "time.max_steps=12", "--set", "time.interval=0.1", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     with read_run_file(out) as ds:
         assert ds.attrs["status"] == "completed" and ds.attrs["steps"] == 12
