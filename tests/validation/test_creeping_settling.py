@@ -5,6 +5,8 @@ tests/test_stokes_reference.py; docs/results.md, SDD in creeping flow)."""
 
 import math
 
+import pytest
+
 from isphcli.stokes_reference import confined_translation_drag
 from isphcli.studies.benchmarks.settling import stokes_settling_speed
 from tests.validation.runner import load, observed_order, run
@@ -13,8 +15,8 @@ from tests.validation.runner import load, observed_order, run
 SHORT_BOX = dict(domain__height=16.0, bodies__0__center=[4.0, 8.0], time__end=2.0)
 
 
-def _speed_error(resolution):
-    overrides = dict(numerics__resolution=resolution, **SHORT_BOX)
+def _speed_error(resolution, form="stress"):
+    overrides = dict(numerics__resolution=resolution, numerics__viscous_form=form, **SHORT_BOX)
     record = run("sdd_creeping", **overrides)
     speed = -float(record.body_v[-1][0])
     stokes = stokes_settling_speed(load("sdd_creeping", **overrides).model_dump(mode="json"))
@@ -22,10 +24,26 @@ def _speed_error(resolution):
     return speed / stokes - 1.0
 
 
-def test_the_settling_speed_converges_to_the_stokes_speed_at_first_order():
-    coarse, fine = _speed_error(8), _speed_error(12)
+@pytest.fixture(scope="module")
+def speed_errors():
+    return {(form, res): _speed_error(res, form) for form in ("stress", "body_relative") for res in (8, 12)}
+
+
+def test_the_settling_speed_converges_to_the_stokes_speed_at_first_order(speed_errors):
+    coarse, fine = speed_errors["stress", 8], speed_errors["stress", 12]
     (order,) = observed_order([coarse, fine], [8, 12])
     print(f"\nsettling speed − Stokes: {coarse:+.4%} at D/Δx = 8, {fine:+.4%} at 12; observed order {order:.2f}")
     # measured: +4.90 % and +3.37 %, order 0.92 (the disc falls a little fast, too little drag)
     assert abs(coarse) < 0.06 and abs(fine) < 0.04
     assert 0.6 < order < 1.6
+
+
+def test_the_body_relative_form_settles_closer_to_the_stokes_speed_than_the_stress_form(speed_errors):
+    """The band's excess taken in the Laplacian form, relative to the body's rate (zero here: the disc does not
+    turn), transmits the drag that the stress form's central excess loses across the band."""
+    coarse, fine = speed_errors["body_relative", 8], speed_errors["body_relative", 12]
+    print(f"\nbody_relative: settling speed − Stokes: {coarse:+.4%} at D/Δx = 8, {fine:+.4%} at 12")
+    # measured: +2.37 % and +1.90 % (stress form +4.90 %, +3.37 %), to t = 2 in the 8 × 16 box
+    assert 0.0 < fine < coarse < 0.03 and fine < 0.025
+    for res in (8, 12):
+        assert speed_errors["body_relative", res] < 0.6 * speed_errors["stress", res]
