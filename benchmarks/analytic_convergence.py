@@ -66,8 +66,8 @@ def main(argv=None) -> int:
         rec = run("taylor_green", numerics__resolution=n, numerics__viscous=args.viscous)
         t = np.asarray(rec.time)
         rate = -np.polyfit(t, np.log(np.asarray(rec.kinetic_energy)), 1)[0]
-        print(f"taylor_green n={n:3d} steps={rec.steps:5d} wall={time.perf_counter() - t0:6.1f}s  decay rate {rate:.5f} "
-              f"exact {exact_rate:.5f}  rel {rate / exact_rate - 1:+.3%}")
+        print(f"taylor_green n={n:3d} steps={rec.steps:5d} wall={time.perf_counter() - t0:6.1f}s  "
+              f"decay rate {rate:.5f} exact {exact_rate:.5f}  rel {rate / exact_rate - 1:+.3%}")
     return 0
 
 

@@ -1,7 +1,8 @@
 """Body trajectories of two runs compared sample by sample (the explicit-against-implicit check of the
 implicit-viscosity validation, or any pair of runs of one case).
 
-    python benchmarks/compare_trajectories.py REFERENCE.nc OTHER.nc [--body disc] [--sample-time 30] [--csv F] [--label NAME]
+    python benchmarks/compare_trajectories.py REFERENCE.nc OTHER.nc [--body disc] [--sample-time 30]
+        [--csv F] [--label NAME]
 
 The other run is interpolated linearly onto the reference's sample times inside both runs. Prints, for
 the centre height and the vertical velocity: the values at the sample time and their relative difference,
@@ -61,7 +62,8 @@ def main(argv=None) -> int:
         "v_ref": float(v_ref[-1]), "v_other": float(v_oth[-1]),
         "rel_diff_v": float((v_oth[-1] - v_ref[-1]) / abs(v_ref[-1])),
         "max_abs_dy_over_D": float(np.max(np.abs(y_oth - y_ref)) / d),
-        "max_dy_over_fallen": float(np.max(np.abs(y_oth - y_ref)[moving] / fallen[moving])) if moving.any() else float("nan"),
+        "max_dy_over_fallen": (float(np.max(np.abs(y_oth - y_ref)[moving] / fallen[moving])) if moving.any()
+                               else float("nan")),
         "max_dv_over_vmax": float(np.max(np.abs(v_oth - v_ref)) / np.max(np.abs(v_ref))),
         "steps_ref": info0["steps"], "steps_other": info1["steps"],
         "mean_dt_ref": info0["mean_dt"], "mean_dt_other": info1["mean_dt"],

@@ -78,15 +78,15 @@ def no_slip_plane(form: str, scheme: str, ratio: float, direction=(1, 0), h_rati
     n = y.size
 
     def pairs(k):
-        for l in range(n):
-            dy = y[k] - y[l]
+        for neighbour in range(n):
+            dy = y[k] - y[neighbour]
             if abs(dy) >= 3.0 * h:
                 continue
             for s in images:
-                dx = x0[k] - (x0[l] + s)
+                dx = x0[k] - (x0[neighbour] + s)
                 r = math.hypot(dx, dy)
                 if 0.0 < r < 3.0 * h:
-                    yield l, dx, dy, r
+                    yield neighbour, dx, dy, r
 
     # number density and the Shepard-smoothed colour (Eq. 6) per row
     colour = solid.astype(float)
@@ -94,10 +94,10 @@ def no_slip_plane(form: str, scheme: str, ratio: float, direction=(1, 0), h_rati
     chat = np.empty(n)
     for k in range(n):
         s, num, den = quintic_w(0.0, h), colour[k] * cubic_w(0.0, h), cubic_w(0.0, h)
-        for l, dx, dy, r in pairs(k):
+        for neighbour, dx, dy, r in pairs(k):
             s += quintic_w(r, h)
             w = cubic_w(r, h)
-            num += colour[l] * w
+            num += colour[neighbour] * w
             den += w
         psi[k] = s
         chat[k] = num / den
@@ -113,14 +113,14 @@ def no_slip_plane(form: str, scheme: str, ratio: float, direction=(1, 0), h_rati
     b = np.zeros(fluid.size)
     u_body = np.where(y > top, 1.0, 0.0)
     for a, k in enumerate(fluid):
-        for l, dx, dy, r in pairs(k):
-            fx, _ = viscous_pair(1.0 / psi[l], mu[k], mu[l], mu_base, form_code,
+        for neighbour, dx, dy, r in pairs(k):
+            fx, _ = viscous_pair(1.0 / psi[neighbour], mu[k], mu[neighbour], mu_base, form_code,
                                  laplacian_pair_factor(r, h), 1.0, dx, dy, 1.0, 0.0, 0.0)
             A[a, a] += fx
-            if l in where:
-                A[a, where[l]] -= fx
+            if neighbour in where:
+                A[a, where[neighbour]] -= fx
             else:
-                b[a] += fx * u_body[l]
+                b[a] += fx * u_body[neighbour]
     u = np.linalg.solve(A, b)
     yf = y[fluid]
     middle = (yf > 8.0) & (yf < top - 8.0)

@@ -8,10 +8,10 @@ phase and the peak within it (bytes per particle). The phases are the solver's o
 predictor, the pressure solve's AMG set-up, the flattening of its hierarchy into the compiled V-cycle, the rest
 of the step), for the first ``--shown-steps`` steps in full and then as the highest peak of all the steps (the
 support holds more pairs as the particles leave their lattice: about 11 % more by t = 30 in the SDD at D/Δx = 8,
-so a long run's peak is higher than its first steps'); the set-up's transient, Python and the compiled kernels are not numpy's and are not traced, so
-the peak resident memory (printed last, whole process) is higher by the interpreter's fixed cost (about
-150 MiB). The owners' sum walks the solver's attributes (one level into its helper objects) and counts each
-array buffer once.
+so a long run's peak is higher than its first steps'); the set-up's transient, Python and the compiled kernels
+are not numpy's and are not traced, so the peak resident memory (printed last, whole process) is higher by the
+interpreter's fixed cost (about 150 MiB). The owners' sum walks the solver's attributes (one level into its helper
+objects) and counts each array buffer once.
 """
 
 from __future__ import annotations

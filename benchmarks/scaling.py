@@ -47,7 +47,6 @@ def main(argv=None) -> int:
     from isphcli.config.models import CaseConfig
     from isphcli.step import StepSolver
 
-    rows = []
     for res in args.resolutions:
         raw = yaml.safe_load((ROOT / "configs" / "sdd.yaml").read_text())
         raw["numerics"].update(resolution=res, viscous=args.viscous,

@@ -132,9 +132,9 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
         C.fill(P.x, P.y, solver.box, s, ix, solver.s.h, solver.colour, solver.psi, solver.chat)
 
     def viscous_pass():
-        pc.viscous_force(P.x, P.y, solver.box, C.first, C.count, C.neighbour, C.dwr, solver.s.eta2, solver.vol, solver.a_tr, solver.mu,
-                         solver.s.mu_base, solver.s.viscous_form, solver.band_omega, solver.body_of, P.u, P.v, solver.wall_axis,
-                         solver.wall_plane,
+        pc.viscous_force(P.x, P.y, solver.box, C.first, C.count, C.neighbour, C.dwr, solver.s.eta2, solver.vol,
+                         solver.a_tr, solver.mu, solver.s.mu_base, solver.s.viscous_form, solver.band_omega,
+                         solver.body_of, P.u, P.v, solver.wall_axis, solver.wall_plane,
                          solver.s.beta_max, solver.visc_x, solver.visc_y)
 
     work = (np.zeros(n), np.zeros(n), np.zeros(n))
@@ -204,7 +204,8 @@ def main(argv=None) -> int:
         if args.json:
             print(json.dumps(r))
             continue
-        print(f"pressure solver {r['solver']} (viscous {r['viscous']}, {r['viscous_form']} form, {r['threads']} threads)")
+        print(f"pressure solver {r['solver']} (viscous {r['viscous']}, {r['viscous_form']} form, "
+              f"{r['threads']} threads)")
         print(f"  particles                {r['particles']:>12,d}")
         print(f"  neighbour pairs          {r['pairs']:>12,d}  (listed, skin included)")
         print(f"  pairs in support         {r['support_pairs']:>12,d}  (cached)")
@@ -222,7 +223,8 @@ def main(argv=None) -> int:
         print(f"  density pass             {r['density_pass_ms']:>12.2f} ms  (ψ alone, same pairs)")
         print(f"  step / density pass      {r['density_pass_equivalents']:>12.1f}")
         print(f"  numba compile / load     {r['compile_time_s']:>12.2f} s")
-        print(f"  peak RSS / particle      {r['peak_rss_bytes_per_particle']:>12.0f} B  (peak RSS {r['peak_rss_bytes'] / 2**20:.0f} MiB)")
+        print(f"  peak RSS / particle      {r['peak_rss_bytes_per_particle']:>12.0f} B  "
+              f"(peak RSS {r['peak_rss_bytes'] / 2**20:.0f} MiB)")
         print("  phase shares:")
         for k, v in r["phases"].items():
             print(f"    {k:<22s} {100 * v:6.1f} %")

@@ -66,7 +66,8 @@ def check_output_path(path: Path, *, origin: str) -> None:
         raise ConfigError(label, "", "is a directory; give a file name such as run.nc")
     parent = path.parent
     if not parent.exists():
-        raise ConfigError(label, "", f"the directory {parent} does not exist", hint="create it first, or choose another -o")
+        raise ConfigError(label, "", f"the directory {parent} does not exist",
+                          hint="create it first, or choose another -o")
     if not parent.is_dir():
         raise ConfigError(label, "", f"{parent} is not a directory")
     try:
@@ -197,7 +198,8 @@ def run(
     config: Optional[str] = typer.Argument(None, metavar="CONFIG",
                                            help="case config file (YAML); optional with --resume"),
     output: Optional[str] = typer.Option(None, "-o", "--output", metavar="OUT.nc",
-                                         help="run file to write (default: output.path of the config, else <config stem>.nc here)"),
+                                         help="run file to write (default: output.path of the config, "
+                                              "else <config stem>.nc here)"),
     set_: Optional[List[str]] = typer.Option(None, "--set", metavar="KEY=VALUE",
                                              help="override a config key, e.g. --set numerics.viscosity_ratio=100"),
     threads: Optional[int] = typer.Option(None, "--threads", min=1, help="numba threads (default: NUMBA_NUM_THREADS)"),
@@ -207,7 +209,8 @@ def run(
         help="write a checkpoint <run>.ckpt.npz beside the run file this often (wall time); one is always "
              "written when the run is stopped"),
     resume: Optional[str] = typer.Option(None, "--resume", metavar="CHECKPOINT",
-                                         help="continue the run saved in CHECKPOINT (its config, unless CONFIG is given)"),
+                                         help="continue the run saved in CHECKPOINT "
+                                              "(its config, unless CONFIG is given)"),
     overwrite: bool = typer.Option(False, "--overwrite",
                                    help="replace a completed run file at the output path (refused otherwise)"),
 ) -> None:
@@ -218,7 +221,8 @@ def run(
 
     try:
         if config is None and resume is None:
-            raise ConfigError("isph run", "CONFIG", "missing argument", hint="give a case config, or --resume CHECKPOINT")
+            raise ConfigError("isph run", "CONFIG", "missing argument",
+                              hint="give a case config, or --resume CHECKPOINT")
         if resume is not None:
             try:
                 saved = ckpt.load_checkpoint(resume)
@@ -243,7 +247,8 @@ def run(
         if output is not None:
             out_path, origin = Path(output), "-o"
         elif resume is not None and config is None:
-            out_path, origin = (Path(case.output.path) if case.output.path else ckpt.run_path_for(resume)), "output path"
+            out_path, origin = ((Path(case.output.path) if case.output.path else ckpt.run_path_for(resume)),
+                                "output path")
         else:
             out_path, origin = default_output_path(config_path, case.output.path), "output path"
         check_output_path(out_path, origin=origin)
@@ -262,7 +267,8 @@ def run(
             initial = simulation.build_setup(case)
             setup = simulation.describe_setup(case, initial)
         except NotImplementedError as exc:
-            raise ConfigError(config_path, "case", f"{case.case.value!r} cannot be run by this version: {exc}") from None
+            raise ConfigError(config_path, "case",
+                              f"{case.case.value!r} cannot be run by this version: {exc}") from None
     except ConfigError as exc:
         raise _fail(exc) from None
 
@@ -340,11 +346,13 @@ def sweep(
     jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1,
                                        help="local worker processes (default: number of cores)"),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS",
-                                            help="Dask distributed scheduler, e.g. tcp://host:8786 (default: local processes)"),
+                                            help="Dask distributed scheduler, e.g. tcp://host:8786 "
+                                                 "(default: local processes)"),
     set_: Optional[List[str]] = typer.Option(None, "--set", metavar="KEY=VALUE",
                                              help="override a config key in every case"),
     checkpoint_every: float = typer.Option(10.0, "--checkpoint-every", metavar="MINUTES", min=0.0,
-                                           help="checkpoint each running case this often (wall time); 0: only when stopped"),
+                                           help="checkpoint each running case this often (wall time); "
+                                                "0: only when stopped"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="only start, per-case and end lines"),
     threads: Optional[int] = typer.Option(None, "--threads", min=1,
                                           help="numba threads per case (default: the cores shared among the workers)"),
@@ -386,10 +394,12 @@ def sweep(
 @app.command()
 def report(
     paths: List[str] = typer.Argument(..., metavar="PATH...", help="run files, study files or sweep directories"),
-    csv_path: Optional[str] = typer.Option(None, "--csv", metavar="FILE", help="write the table as CSV (its directory is created)"),
+    csv_path: Optional[str] = typer.Option(None, "--csv", metavar="FILE",
+                                           help="write the table as CSV (its directory is created)"),
     plots: Optional[str] = typer.Option(None, "--plots", metavar="DIR", help="write the figures as PNG into DIR"),
     sample_time: Optional[float] = typer.Option(None, "--sample-time", metavar="T",
-                                                help="time at which the table is read (default: the study's sample_time)"),
+                                                help="time at which the table is read "
+                                                     "(default: the study's sample_time)"),
     reference: Optional[str] = typer.Option(None, "--reference", metavar="NAME",
                                             help="published values to compare with: table1 (default: the study's)"),
 ) -> None:
@@ -446,7 +456,8 @@ def report(
                 print(f"isph report: {len(figures)} figure(s) -> {plots}: "
                       + ", ".join(f.name for f in figures), file=sys.stderr)
         except OSError as exc:
-            raise ConfigError(exc.filename or csv_path or plots, "", f"cannot be written: {exc.strerror or exc}") from None
+            raise ConfigError(exc.filename or csv_path or plots, "",
+                              f"cannot be written: {exc.strerror or exc}") from None
     except ConfigError as exc:
         raise _fail(exc) from None
 

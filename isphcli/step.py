@@ -21,8 +21,9 @@ import numpy as np
 import scipy.sparse as sp
 
 from .cases.builders import Setup
-from .config.models import (BodyForceLimit, BodyMass, CaseConfig, ContactModel, FluidMass, GravityForm, LaplacianNormalisation, OperatorPositions,
-                            PressureProjection, ProjectionWeights, Scheme, ViscousForm, ViscousIntegration)
+from .config.models import (BodyForceLimit, BodyMass, CaseConfig, ContactModel, FluidMass, GravityForm,
+                            LaplacianNormalisation, OperatorPositions, PressureProjection, ProjectionWeights, Scheme,
+                            ViscousForm, ViscousIntegration)
 from .particles import FLUID, SOLID, WALL
 from .sph import operators as op
 from .sph import pair_cache as pc
@@ -195,7 +196,6 @@ class StepSolver:
         limit_blas_threads()
         self.config = config
         num = config.numerics
-        phys = config.physics
         self.p = setup.particles
         self.bodies = setup.bodies
         self.box = setup.box.as_tuple()
@@ -296,8 +296,9 @@ class StepSolver:
 
     # -- set-up ---------------------------------------------------------------------------------
     def _initialise_mass(self):
-        """m_i = ρ_i⁰/ψ_i⁰ (docs/method.md, Disc geometry); with body_mass 'geometric' each body's masses scaled to ρ_s A,
-        with 'uniform' ρ_s A/N each; with fluid_mass 'lattice' the fluid's ρ_f/ψ_L (docs/method.md, Body mass, Fluid mass)."""
+        """m_i = ρ_i⁰/ψ_i⁰ (docs/method.md, Disc geometry); with body_mass 'geometric' each body's masses scaled
+        to ρ_s A, with 'uniform' ρ_s A/N each; with fluid_mass 'lattice' the fluid's ρ_f/ψ_L (docs/method.md, Body
+        mass, Fluid mass)."""
         self.nl.build(self.p.x, self.p.y, support_count=self.pairs.count)
         op.number_density_and_colour(self.p.x, self.p.y, self.box, self.nl.start, self.nl.index, self.s.h,
                                      self.colour, self.psi, self.chat)
@@ -328,15 +329,15 @@ class StepSolver:
         np.divide(1.0, self.psi, out=self.vol)
         properties.blend_viscosity(self.chat, self.s.mu_solid, self.s.mu_fluid, self.s.scheme, self.mu)
         if with_viscous_force:
-            pc.correction_tensor_and_viscous_force(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
-                                                   self.s.by_moment, self.a_inv, self.a_tr, self.singular, self.mu,
-                                                   self.s.mu_base, self.s.viscous_form, self.band_omega,
+            pc.correction_tensor_and_viscous_force(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2,
+                                                   self.vol, self.s.by_moment, self.a_inv, self.a_tr, self.singular,
+                                                   self.mu, self.s.mu_base, self.s.viscous_form, self.band_omega,
                                                    self.body_of, self.p.u, self.p.v,
                                                    self.wall_axis, self.wall_plane, self.s.beta_max, self.visc_x,
                                                    self.visc_y)
         else:
-            pc.correction_tensor(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.s.by_moment,
-                                 self.a_inv, self.a_tr, self.singular)
+            pc.correction_tensor(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
+                                 self.s.by_moment, self.a_inv, self.a_tr, self.singular)
         properties.density(self.mass, self.psi,
                            self.p.rest_density, self.chat, self.s.rho_solid, self.s.rho_fluid, self.s.scheme,
                            self.s.blend_density, self.rho)
@@ -433,9 +434,10 @@ class StepSolver:
         T.start("properties")
         self.refresh_fields(px, py, with_viscous_force=not self.s.implicit, counted=counted)
         if self.s.blend_density:
-            properties.blend_density(self.chat, self.s.rho_solid, self.s.rho_fluid, self.s.scheme, self.material_density)
-        integ.effective_gravity(self.material_density, self.s.gx, self.s.gy, self.s.rho_fluid, self.s.reduce_x, self.s.reduce_y,
-                           self.gx_eff, self.gy_eff)
+            properties.blend_density(self.chat, self.s.rho_solid, self.s.rho_fluid, self.s.scheme,
+                                     self.material_density)
+        integ.effective_gravity(self.material_density, self.s.gx, self.s.gy, self.s.rho_fluid, self.s.reduce_x,
+                                self.s.reduce_y, self.gx_eff, self.gy_eff)
         if self.s.incremental_pressure:
             C = self.pairs
             pc.gradient(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, P.p,
@@ -515,7 +517,8 @@ class StepSolver:
 
         # Eq. (25)
         T.start("correction")
-        pc.gradient(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, unknown, self.gpx, self.gpy)
+        pc.gradient(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, unknown,
+                    self.gpx, self.gpy)
         integ.correct_velocity(self.u_free, self.v_free, self.gpx, self.gpy, self.rho_star, P.phase, dt, u, v)
 
         # Eqs. (9)–(12) and the body diagnostics
@@ -575,9 +578,9 @@ class StepSolver:
         relative = self.s.viscous_form == op.VISCOUS_BODY_RELATIVE
         G = self._build_matrix(self.mu_base_field if self.s.stress_form else self.mu, px, py, body_relative=relative)
         C = self.pairs
-        integ.viscous_system(G.data, G.indptr, G.indices, self.dirichlet, self.rho, self.vol, self.a_tr, self.s.reynolds,
-                        dt, self.s.viscous_theta, P.u, P.v, self.gx_eff, self.gy_eff, P.u, P.v, px, py,
-                        self.wall_axis, self.wall_plane, self.s.beta_max, self.rhs_u, self.rhs_v)
+        integ.viscous_system(G.data, G.indptr, G.indices, self.dirichlet, self.rho, self.vol, self.a_tr,
+                             self.s.reynolds, dt, self.s.viscous_theta, P.u, P.v, self.gx_eff, self.gy_eff, P.u, P.v,
+                             px, py, self.wall_axis, self.wall_plane, self.s.beta_max, self.rhs_u, self.rhs_v)
         if relative:
             pc.add_band_rotation(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.mu,
                                  self.s.mu_base, self.band_omega, self.body_of, self.dirichlet, self.rhs_u, self.rhs_v)
@@ -589,8 +592,8 @@ class StepSolver:
             if K.nnz:
                 coupled = True
                 K.ensure(pc.grown_capacity(K.capacity, K.nnz))
-                pc.assemble_coupling(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.mu,
-                                     self.s.mu_base, self.s.viscous_form, self.body_of, self.dirichlet,
+                pc.assemble_coupling(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
+                                     self.mu, self.s.mu_base, self.s.viscous_form, self.body_of, self.dirichlet,
                                      self.s.viscous_theta, P.u, P.v, K.indptr, K.indices,
                                      K.xx, K.xy, K.yy, self.rhs_u, self.rhs_v)
         self.us += P.u  # the warm start: uⁿ plus the increment ``_viscous_warm_start`` left in us, vs
@@ -678,10 +681,12 @@ class StepSolver:
             k = max(k, 4.0 * self.s.wall_stiffness / zeta)
         if k <= 0.0:
             return None
-        return math.sqrt(float(self.body_mass[B.translating].min() if B.translating.any() else self.body_mass.min()) / k)
+        return math.sqrt(float(self.body_mass[B.translating].min() if B.translating.any()
+                               else self.body_mass.min()) / k)
 
     def _apply_contact(self, dt, u, v):
-        """The repulsion's momentum on the bodies' particles before the rigid projection (docs/method.md, Near contact)."""
+        """The repulsion's momentum on the bodies' particles before the rigid projection
+        (docs/method.md, Near contact)."""
         B = self.bodies
         self.contact_fx[:] = 0.0
         self.contact_fy[:] = 0.0

@@ -36,7 +36,8 @@ def _calls(tree, attribute: str):
     for node in ast.walk(tree):
         if isinstance(node, ast.Call):
             f = node.func
-            if (isinstance(f, ast.Attribute) and f.attr == attribute) or (isinstance(f, ast.Name) and f.id == attribute):
+            if ((isinstance(f, ast.Attribute) and f.attr == attribute)
+                    or (isinstance(f, ast.Name) and f.id == attribute)):
                 yield node
 
 

@@ -120,9 +120,10 @@ def offset_fill(semi_major: float, semi_minor: float, dx: float,
     N = round(b/Δx) rings at depths d_j = (j + ½)δ, δ = b/(N + ½) (for a circle: the radii kδ of
     ``disc_rings``). Ring j is closed where d_j + g ≤ b²/a (g = OFFSET_AXIS_GAP·Δx: it clears the medial
     axis by g all round); otherwise it keeps the upper and lower branches of its offset curve that lie at
-    least g from the major axis (|y| ≥ g; none where d_j > b − g). Ring j stands for the band of depths [jδ, (j + 1)δ], of area δ·L_j (L_j its
-    length), and carries round(δ L_j/Δx²) particles (even on a closed ring, so that it is symmetric about
-    both axes) equally spaced in arc length: one particle per Δx², the fluid lattice's number density.
+    least g from the major axis (|y| ≥ g; none where d_j > b − g). Ring j stands for the band of depths
+    [jδ, (j + 1)δ], of area δ·L_j (L_j its length), and carries round(δ L_j/Δx²) particles (even on a closed
+    ring, so that it is symmetric about both axes) equally spaced in arc length: one particle per Δx², the
+    fluid lattice's number density.
     The rest of the area, A − Δx² Σ_j n_j, goes to a line of particles on the major axis, out to δ short of
     the innermost closed ring's crossing (a circle: the centre alone), no closer than g apart; then the holes
     left where branches end are filled (``_fill_holes``) up to round(A/Δx²) particles in all.

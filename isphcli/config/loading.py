@@ -33,7 +33,8 @@ def load_case(path: str | Path, overrides: dict[str, Any] | None = None) -> Case
     doc = read_yaml(path)
     if is_study_file(doc.data):
         raise ConfigError(path, "base", "this is a study file, not a case config",
-                          hint="isph run takes a case config (it starts with `case:`); `isph validate` checks and expands a study")
+                          hint="isph run takes a case config (it starts with `case:`); "
+                               "`isph validate` checks and expands a study")
     return config_from_mapping(doc.data, overrides or {}, file=path, doc=doc)
 
 

@@ -1,7 +1,8 @@
 """Pydantic models of a case config.
 
-Every physical input is dimensionless (the scaling of Eqs. 4 and 5; docs/method.md, Scaling): lengths in the reference length L (the body
-diameter, or the channel width for the analytic cases), velocities in the case's reference velocity U,
+Every physical input is dimensionless (the scaling of Eqs. 4 and 5; docs/method.md, Scaling): lengths in the
+reference length L (the body diameter, or the channel width for the analytic cases), velocities in the case's
+reference velocity U,
 times in L/U, densities in ρ_f, viscosities in μ_f. Each field carries a description and a unit in its
 schema (``json_schema_extra={"unit": ...}``); ``docs/config.md`` is generated from these models.
 """
@@ -314,8 +315,9 @@ class Numerics(_Strict):
     )
     body_mass: BodyMass = _field(
         BodyMass.particles,
-        "mass of a body's particles: 'particles' m_i = ρ_s/ψ_i⁰ (the paper's, docs/method.md, Disc geometry), so the body weighs "
-        "ρ_s Σ 1/ψ_i⁰, which departs from ρ_s A by up to a few per cent and not monotonically in the resolution; "
+        "mass of a body's particles: 'particles' m_i = ρ_s/ψ_i⁰ (the paper's, docs/method.md, Disc geometry), "
+        "so the body weighs ρ_s Σ 1/ψ_i⁰, which departs from ρ_s A by up to a few per cent and not monotonically "
+        "in the resolution; "
         "'geometric' scales each body's m_i by A/Σ 1/ψ_i⁰ so that its mass and buoyant weight are those of the shape; "
         "'uniform' gives each of a body's N particles ρ_s A/N, the shape's mass spread evenly (none of it set by where "
         "the fluid lattice meets the body at release; docs/method.md, Body mass)",
@@ -335,7 +337,8 @@ class Numerics(_Strict):
         "major axis; 'auto', rings for a disc and offset for an ellipse",
     )
     neighbor_skin: float = _field(
-        0.25, "Verlet skin of the neighbour list, in units of h; the list is rebuilt when a particle has moved half of it",
+        0.25,
+        "Verlet skin of the neighbour list, in units of h; the list is rebuilt when a particle has moved half of it",
         "h", ge=0, le=2,
     )
     wall_layers: int | None = _field(

@@ -99,7 +99,8 @@ def load_study(path: str | Path, overrides: dict[str, Any] | None = None) -> Stu
     path = Path(path)
     if not is_study_file(doc.data):
         raise ConfigError(path, "base", "required key is missing: this is not a study file",
-                          hint="a study file names `base:` (a case config) and `vary:`; a case config starts with `case:`")
+                          hint="a study file names `base:` (a case config) and `vary:`; "
+                               "a case config starts with `case:`")
     study = validate_model(StudyConfig, doc.data, file=path, doc=doc)
     base_path = (path.parent / study.base).resolve() if not Path(study.base).is_absolute() else Path(study.base)
     try:

@@ -586,7 +586,8 @@ def render(run_path: str | os.PathLike, *, field_name: str = "vorticity", times=
             try:
                 out.mkdir(parents=True, exist_ok=True)
             except OSError as exc:
-                raise RenderError(f"{run_path}: --out {out}: cannot create the directory: {exc.strerror or exc}") from None
+                raise RenderError(f"{run_path}: --out {out}: cannot create the directory: "
+                                  f"{exc.strerror or exc}") from None
         total = len(chosen) * ((1 if pictures else 0) + (1 if writer_kind else 0) + (0 if limits else 1))
         if progress:
             progress("total", total)

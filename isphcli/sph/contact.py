@@ -1,6 +1,6 @@
 """Near contact between bodies and against walls (docs/method.md, Near contact): the surface gap of convex
-bodies (discs and ellipses), the short-range repulsion of Glowinski et al. (docs/method.md, Near contact) and the unresolved
-part of the lubrication force between two cylinders or a cylinder and a plane wall.
+bodies (discs and ellipses), the short-range repulsion of Glowinski et al. (docs/method.md, Near contact) and
+the unresolved part of the lubrication force between two cylinders or a cylinder and a plane wall.
 
 A body's shape is its semi-axes (a ≥ b; a disc has a = b) and the absolute angle φ of its major axis. The
 gap is measured between the surfaces, so that one routine serves discs and ellipses; for two discs it is

@@ -3,10 +3,11 @@ implicit viscous predictor.
 
 Both systems are assembled as symmetric CSR matrices (graph Laplacians, plus a positive diagonal for
 the viscous one). The Krylov path is conjugate gradients preconditioned by smoothed-aggregation AMG
-(pyamg), or by the diagonal alone for the well-conditioned viscous system; the AMG hierarchy is kept across steps and rebuilt only when the iteration count has grown, since
-the matrix changes little from one step to the next and a slightly stale preconditioner is still a
-symmetric positive definite one. The Jacobi path is the paper's. Every solve reports its iterations and
-final relative residual; hitting the iteration cap raises ``SolverDidNotConverge``.
+(pyamg), or by the diagonal alone for the well-conditioned viscous system; the AMG hierarchy is kept across
+steps and rebuilt only when the iteration count has grown, since the matrix changes little from one step to
+the next and a slightly stale preconditioner is still a symmetric positive definite one. The Jacobi path is
+the paper's. Every solve reports its iterations and final relative residual; hitting the iteration cap raises
+``SolverDidNotConverge``.
 """
 
 from __future__ import annotations
@@ -360,8 +361,8 @@ class SymmetricSolver:
 
     def _solve_diagonal_cg(self, A, b, x, bnorm):
         w = self._vectors(b.shape[0])
-        return _diagonal_pcg(A.data, unsigned(A.indices), unsigned(A.indptr), b, x, w[0], w[1], w[2], w[3], self.tol, bnorm,
-                             self.max_iter)
+        return _diagonal_pcg(A.data, unsigned(A.indices), unsigned(A.indptr), b, x, w[0], w[1], w[2], w[3], self.tol,
+                             bnorm, self.max_iter)
 
     def _solve_cg(self, A, b, x, bnorm):
         """AMG-preconditioned CG with a kept hierarchy. A hierarchy that has gone stale (iterations up by
@@ -400,8 +401,8 @@ class SymmetricSolver:
     def _pcg(self, A, b, x, bnorm, force_setup, max_iter, filtered=True):
         cycle = self._preconditioner(A, force_setup, filtered)
         w = self._vectors(b.shape[0])
-        return _amg_pcg(A.data, unsigned(A.indices), unsigned(A.indptr), b, x, w[0], w[1], w[2], w[3], self.tol, bnorm, max_iter,
-                        *cycle.kernel_arguments())
+        return _amg_pcg(A.data, unsigned(A.indices), unsigned(A.indptr), b, x, w[0], w[1], w[2], w[3], self.tol, bnorm,
+                        max_iter, *cycle.kernel_arguments())
 
 
 @njit(cache=True, inline="always")
@@ -596,8 +597,8 @@ class StiffBlockPairCG:
     Preconditioner: block Jacobi with two blocks. Rows far more dominated by their couplings than the
     typical row (in the viscous system: the solid's particles and, with WAM, the fluid band beside them,
     where μ is λ_μ times the fluid's; see ``stiff_rows``) form a small stiff block that is factorised
-    exactly (sparse LU); every other row is scaled by its diagonal. The stiff block holds the large eigenvalues that make
-    the diagonal preconditioner's iteration count grow with λ_μ and with (D/Δx)², so the iteration count
+    exactly (sparse LU); every other row is scaled by its diagonal. The stiff block holds the large eigenvalues
+    that make the diagonal preconditioner's iteration count grow with λ_μ and with (D/Δx)², so the iteration count
     no longer depends on either. The factorisation is redone at every solve (a few hundred to a few
     thousand rows). The result does not depend on the thread count: dot products are summed in fixed chunks.
     """

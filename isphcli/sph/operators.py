@@ -26,7 +26,8 @@ VISCOUS_LAPLACIAN, VISCOUS_STRESS, VISCOUS_BODY_RELATIVE = 0, 1, 2
 
 @njit(cache=True, parallel=True)
 def number_density_and_colour(x, y, box, start, index, h, colour, psi, colour_smoothed):
-    """ψ_i = Σ_j W_ij with the self term (docs/method.md, Kernel and h), and ĉ_i, the Shepard-normalised colour (Eq. 6)."""
+    """ψ_i = Σ_j W_ij with the self term (docs/method.md, Kernel and h), and ĉ_i, the Shepard-normalised colour
+    (Eq. 6)."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
     w0 = quintic_w(0.0, h)
     c0 = cubic_w(0.0, h)

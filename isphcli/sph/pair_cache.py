@@ -4,8 +4,9 @@ and reused by each later pass.
 
 The pair passes of ``operators`` spend their time reading the neighbours' positions and evaluating r, W'(r) and
 the Laplacian factor of Eq. (15) (reading and r alone are about half of a pass: docs/results.md, Speed and
-memory of the step), and a Verlet list with a skin holds about a third more pairs than the support. ``PairCache.fill`` keeps only the pairs with 0 < r < 3h, packed row by row,
-with W'(r)/r, and computes ψ and ĉ in the same pass. Each row starts with a slot for the diagonal, so that the
+memory of the step), and a Verlet list with a skin holds about a third more pairs than the support.
+``PairCache.fill`` keeps only the pairs with 0 < r < 3h, packed row by row, with W'(r)/r, and computes ψ and ĉ
+in the same pass. Each row starts with a slot for the diagonal, so that the
 cache's neighbour indices and row pointers are also the column indices and row pointers of the step's Laplacian
 matrices, which then hold only their values. The functions below are the operators of ``operators`` over that
 cache: same sums in the same order, so they agree with the direct forms to round-off
@@ -21,8 +22,8 @@ from numba import njit, prange
 
 from .kernels import QUINTIC_SUPPORT, cubic_w, quintic_dwdr, quintic_w
 from .neighbors import minimum_image
-from .operators import (DIM, ETA2_FACTOR, VISCOUS_BODY_RELATIVE, VISCOUS_STRESS, _store_inverse, harmonic_mean, pair_form,
-                        viscous_pair, wall_extrapolation)
+from .operators import (DIM, ETA2_FACTOR, VISCOUS_BODY_RELATIVE, VISCOUS_STRESS, _store_inverse, harmonic_mean,
+                        pair_form, viscous_pair, wall_extrapolation)
 
 
 def grown_capacity(capacity: int, need: int) -> int:
@@ -253,8 +254,8 @@ def correction_tensor_and_viscous_force(x, y, box, start, count, neighbour, dwr,
 
 
 @njit(cache=True, parallel=True)
-def viscous_force(x, y, box, start, count, neighbour, dwr, eta2, volume, a_trace, mu, mu_base, form, band_omega, body_of,
-                  u, v, wall_axis, wall_plane, beta_max, out_x, out_y):
+def viscous_force(x, y, box, start, count, neighbour, dwr, eta2, volume, a_trace, mu, mu_base, form, band_omega,
+                  body_of, u, v, wall_axis, wall_plane, beta_max, out_x, out_y):
     """The viscous force of Eq. (14), in the form ``form`` (``operators.viscous_pair``; ``band_omega`` and
     ``body_of``, the band's angular velocity and each particle's body, are read by the body-relative form alone); wall
     neighbours carry the velocity extrapolated through the wall (``operators.wall_extrapolation``)."""
@@ -433,8 +434,8 @@ def coupling_row_pointers(start, count, neighbour, mu, mu_base, form, body_of, d
 
 
 @njit(cache=True, parallel=True)
-def assemble_coupling(x, y, box, start, count, neighbour, dwr, eta2, volume, mu, mu_base, form, body_of, dirichlet, theta,
-                      u, v, indptr, indices, cxx, cxy, cyy, rhs_u, rhs_v):
+def assemble_coupling(x, y, box, start, count, neighbour, dwr, eta2, volume, mu, mu_base, form, body_of, dirichlet,
+                      theta, u, v, indptr, indices, cxx, cxy, cyy, rhs_u, rhs_v):
     """Fill the coupling blocks θ B_ij (``CouplingMatrix``) of the θ-method system of Eq. (21) and update its
     right side: a Dirichlet neighbour's known velocity moves there, and with θ < 1 the explicit part
     −(1 − θ) Σ_j B_ij (u_i − u_j) of the current velocity is added."""

@@ -1,5 +1,6 @@
 """Rigid bodies: the projection of a body's particle velocities to rigid motion (Eqs. 9, 10, 11, 12), their rigid
-placement, the force diagnostic and the band's angular velocity of the body-relative viscous form. Near contact between bodies is in ``sph/contact.py``.
+placement, the force diagnostic and the band's angular velocity of the body-relative viscous form. Near contact
+between bodies is in ``sph/contact.py``.
 
 A body's particles are ``body_particles[body_start[b]:body_start[b+1]]``. Each body carries a reference
 point (its centroid, ``ref_x, ref_y``) and an angle; particle offsets from the reference in the body frame

@@ -1,8 +1,8 @@
 """``isph report``: tables (CSV) and figures (PNG) from run files and study files; never runs anything.
 
 Inputs: run files (``run.nc``), study files (``study.nc``) and sweep directories (their ``runs/*/run.nc``
-with the study's metadata from ``sweep.json``; their ``study.nc`` when there are no run files). A file that cannot be read is named on standard error and
-skipped.
+with the study's metadata from ``sweep.json``; their ``study.nc`` when there are no run files). A file that
+cannot be read is named on standard error and skipped.
 
 The table has one row per case and body, with the varied parameters, the status and x_c, y_c, u_c, v_c,
 ω at the sample time (linear interpolation in time; empty when the case did not reach it). Then:
@@ -509,5 +509,5 @@ def text_table(columns: list[str], rows: list[dict], width: int | None = None,
     return "\n\n".join(out)
 
 
-__all__ = ["read_inputs", "build_table", "write_csv", "write_figures", "uq_tables", "uq_csv_paths", "observed_order", "crossing_time",
-           "value_at", "ReportError", "table_csv", "text_table"]
+__all__ = ["read_inputs", "build_table", "write_csv", "write_figures", "uq_tables", "uq_csv_paths", "observed_order",
+           "crossing_time", "value_at", "ReportError", "table_csv", "text_table"]

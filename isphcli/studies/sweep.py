@@ -42,7 +42,7 @@ from ..config.study import Study
 from ..output.atomic import write_text_atomic
 from ..record import WRITE_FAILED, FrameSinkError, resumable
 from .assemble import assemble_study, sample_metadata
-from .layout import CONFIG_FILE, RUN_FILE, SUMMARY_FILE, read_summary, summary_path
+from .layout import CONFIG_FILE, RUN_FILE, read_summary, summary_path
 
 LOCK_FILE = ".sweep.lock"
 DEFAULT_CHECKPOINT_EVERY_S = 600.0

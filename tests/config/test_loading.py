@@ -81,7 +81,8 @@ def test_error_is_one_or_two_lines_naming_file_key_and_allowed_values(case_file)
 
 
 def test_several_problems_are_counted(case_file):
-    path = case_file(SMALL_CASE.replace("scheme: WHM", "scheme: XYZ").replace("viscosity_ratio: 100", "viscosity_ratio: -1"))
+    path = case_file(SMALL_CASE.replace("scheme: WHM", "scheme: XYZ")
+                     .replace("viscosity_ratio: 100", "viscosity_ratio: -1"))
     with pytest.raises(ConfigError, match="1 more problem"):
         load_case(path)
 

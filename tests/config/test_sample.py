@@ -12,7 +12,7 @@ from isphcli.config.errors import ConfigError
 from isphcli.config.models import Sample
 from isphcli.config.sampling import design_points, sample_index, sample_label
 from isphcli.config.study import load_study
-from tests.config.test_study import study_dir, write_study  # noqa: F401  (the fixture)
+from tests.config.test_study import write_study
 
 SAMPLED = """\
 base: ../configs/small.yaml

@@ -10,14 +10,6 @@ from isphcli.config.loading import load_any
 from isphcli.config.study import load_study
 
 
-@pytest.fixture
-def study_dir(tmp_path):
-    (tmp_path / "configs").mkdir()
-    (tmp_path / "studies").mkdir()
-    (tmp_path / "configs" / "small.yaml").write_text(SMALL_CASE)
-    return tmp_path
-
-
 def write_study(study_dir, text: str, name: str = "table1.yaml"):
     path = study_dir / "studies" / name
     path.write_text(text)

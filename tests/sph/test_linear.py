@@ -34,7 +34,8 @@ def _viscous_like_matrix(n_side, stiffness, mass=10.0):
         indices += [i] + list(off.indices[lo:hi])
         data += [diag[i]] + list(off.data[lo:hi])
         indptr.append(len(indices))
-    return sp.csr_matrix((np.array(data), np.array(indices, np.int32), np.array(indptr, np.int32)), shape=(n, n)), inside.ravel()
+    return (sp.csr_matrix((np.array(data), np.array(indices, np.int32), np.array(indptr, np.int32)), shape=(n, n)),
+            inside.ravel())
 
 
 @pytest.mark.parametrize("stiffness", [1.0, 100.0, 1e4])

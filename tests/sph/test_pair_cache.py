@@ -67,11 +67,12 @@ def test_cached_operators_match_the_direct_forms(make_lattice, make_neighbours, 
     vx, vy = np.empty(N), np.empty(N)
     direct(oracle.viscous_force, vol, tr, mu, 1.0, form, omega, body_of, u, v, wall_axis, wall_plane, 8.0, vx, vy)
     vx_c, vy_c = np.empty(N), np.empty(N)
-    pc.viscous_force(x, y, box, *C, cache.dwr, eta2, vol, tr, mu, 1.0, form, omega, body_of, u, v, wall_axis, wall_plane, 8.0, vx_c,
-                     vy_c)
+    pc.viscous_force(x, y, box, *C, cache.dwr, eta2, vol, tr, mu, 1.0, form, omega, body_of, u, v, wall_axis,
+                     wall_plane, 8.0, vx_c, vy_c)
     assert _close(vx_c, vx) and _close(vy_c, vy)
     pc.correction_tensor_and_viscous_force(x, y, box, *C, cache.dwr, eta2, vol, by_moment, a_inv_c, tr_c,
-                                           sing_c, mu, 1.0, form, omega, body_of, u, v, wall_axis, wall_plane, 8.0, vx_c, vy_c)
+                                           sing_c, mu, 1.0, form, omega, body_of, u, v, wall_axis, wall_plane, 8.0,
+                                           vx_c, vy_c)
     assert _close(vx_c, vx) and _close(vy_c, vy) and _close(a_inv_c, a_inv)
 
     gx, gy, gx_c, gy_c = (np.empty(N) for _ in range(4))

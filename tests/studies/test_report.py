@@ -99,7 +99,8 @@ def test_table1_report_csv_and_figures(table1_study, tmp_path):
         assert float(r["t_pass"]) == pytest.approx((16 - py) / rate, rel=1e-5)
         assert float(r["rel_diff_v_c_at_pass"]) == pytest.approx((-rate - pv) / abs(pv), rel=1e-4)
     names = sorted(p.name for p in figs.glob("*.png"))
-    # x_c does not move; ω of the WAM case does; the paths, forces and the solver's diagnostics are drawn from the series there are
+    # x_c does not move; ω of the WAM case does; the paths, forces and the solver's diagnostics are drawn from the
+    # series there are
     assert names == ["diagnostics.png", "forces.png", "omega.png", "path.png", "v_c.png", "y_c.png"]
     import matplotlib.image as mpimg
 

@@ -64,7 +64,8 @@ def test_sobol_indices_of_the_ishigami_function_match_the_known_values():
 
 
 def test_standardized_regression_of_a_linear_model_on_a_latin_hypercube():
-    sample = _sample("lhs", 64, {"a": {"low": 0, "high": 1}, "b": {"distribution": "loguniform", "low": 1, "high": 100}})
+    sample = _sample("lhs", 64, {"a": {"low": 0, "high": 1},
+                                 "b": {"distribution": "loguniform", "low": 1, "high": 100}})
     _, _, index_columns, index = uq.tables(_rows(sample, lambda a, b: 3 * a - math.log(b) / math.log(100)),
                                            sample, ["a", "b"])
     assert "S1" not in index_columns  # indices need the Saltelli design
