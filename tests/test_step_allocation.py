@@ -15,8 +15,9 @@ from isphcli.step import StepSolver
 from tests.validation.runner import load
 
 
-def _step_memory(viscous, width, height):
+def _step_memory(viscous, width, height, form="stress"):
     cfg = load("sdd", numerics__resolution=8, numerics__viscous=viscous, domain__width=width, domain__height=height,
+               numerics__viscous_form=form,
                bodies__0__center=[width / 2, height * 2 / 3], output__particle_frames=False)
     solver = StepSolver(cfg, build(cfg))
     for _ in range(2):
@@ -36,10 +37,11 @@ def _step_memory(viscous, width, height):
     return solver.n, max(peaks), max(kept)
 
 
-@pytest.mark.parametrize("viscous", ["explicit", "implicit"])
-def test_a_step_allocates_nothing_per_particle(viscous):
-    n_small, peak_small, kept_small = _step_memory(viscous, 4.0, 8.0)
-    n_large, peak_large, kept_large = _step_memory(viscous, 8.0, 16.0)
+@pytest.mark.parametrize("viscous, form", [("explicit", "stress"), ("implicit", "stress"),
+                                           ("implicit", "body_relative")])
+def test_a_step_allocates_nothing_per_particle(viscous, form):
+    n_small, peak_small, kept_small = _step_memory(viscous, 4.0, 8.0, form)
+    n_large, peak_large, kept_large = _step_memory(viscous, 8.0, 16.0, form)
     print(f"{viscous}: {n_small} particles {peak_small} B per step, {n_large} particles {peak_large} B per step")
     assert n_large > 3 * n_small
     # one float64 array over the extra particles would be 8 (n_large − n_small) bytes
