@@ -2,7 +2,7 @@
 the viscosity field non-uniform), for each pressure solver.
 
     python benchmarks/step_cost.py [--steps 200] [--jacobi-steps N] [--resolution 18] [--viscous implicit]
-                                   [--viscous-form laplacian]
+                                   [--viscous-form laplacian] [--checkpoint RUN.ckpt.npz]
                                    [--threads N] [--json]
 
 Prints particles, steps, wall time per step, particle-steps per second, pair interactions per second of
@@ -12,6 +12,11 @@ process, the fused-pass bound: one plain pass over the neighbour list that evalu
 gradient for every listed pair and sums ψ_i and ∇ψ_i (what any SPH step needs at least once), and the
 plainest pass, ψ_i alone. The step's cost in such passes ("pass equivalents") is comparable across machines
 and loads where milliseconds are not.
+
+With ``--checkpoint`` the steps are timed from a checkpoint taken mid-run (``isph run --checkpoint-every``, or
+the one a stopped run leaves), on that run's own config: the cost of the steps a run takes there, with the
+disc moving and the particles behind it disordered, rather than of the first steps from rest. The resolution,
+viscous and form options are then the run's.
 """
 
 from __future__ import annotations
@@ -88,23 +93,34 @@ def _peak_rss_bytes() -> int:
 
 
 def measure(solver_name: str, steps: int, resolution: float, viscous: str, threads: int | None,
-            warm_steps: int = 3, viscous_form: str = "stress") -> dict:
+            warm_steps: int = 3, viscous_form: str = "stress", checkpoint: Path | None = None) -> dict:
     import numba
 
     from isphcli.cases.builders import build
     from isphcli.config.models import CaseConfig
+    from isphcli.output import checkpoint as ckpt
     from isphcli.sph import pair_cache as pc
     from isphcli.step import StepSolver
 
     if threads:
         numba.set_num_threads(threads)
-    raw = yaml.safe_load((ROOT / "configs" / "sdd.yaml").read_text())
-    raw["numerics"].update(resolution=resolution, pressure_solver=solver_name, viscous=viscous,
-                           viscous_form=viscous_form, pressure_max_iterations=200000)
-    config = CaseConfig.model_validate(raw)
+    state = None
+    if checkpoint is not None:
+        state = ckpt.load_checkpoint(checkpoint)
+        config = ckpt.config_of(state)
+        if config.numerics.pressure_solver.value != solver_name:
+            config = config.model_copy(update={"numerics": config.numerics.model_copy(
+                update={"pressure_solver": type(config.numerics.pressure_solver)(solver_name)})})
+    else:
+        raw = yaml.safe_load((ROOT / "configs" / "sdd.yaml").read_text())
+        raw["numerics"].update(resolution=resolution, pressure_solver=solver_name, viscous=viscous,
+                               viscous_form=viscous_form, pressure_max_iterations=200000)
+        config = CaseConfig.model_validate(raw)
     rss_before = _peak_rss_bytes()
     setup = build(config)
     solver = StepSolver(config, setup)
+    if state is not None:
+        ckpt.restore_solver(solver, state)
     n = solver.n
 
     t0 = time.perf_counter()
@@ -153,8 +169,10 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
     total = sum(totals.values())
     return {
         "solver": solver_name,
-        "viscous": viscous,
-        "viscous_form": viscous_form,
+        "viscous": config.numerics.viscous.value,
+        "viscous_form": config.numerics.viscous_form.value,
+        "from": (f"checkpoint {checkpoint} (t = {state.loop.t:g}, step {state.loop.step})" if state is not None
+                 else "rest"),
         "threads": numba.get_num_threads(),
         "particles": n,
         "pairs": listed_pairs,
@@ -192,20 +210,23 @@ def main(argv=None) -> int:
                     help="form of the viscous term (numerics.viscous_form)")
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--warm-steps", type=int, default=3, help="untimed steps first (compile, the disc starting)")
+    ap.add_argument("--checkpoint", type=Path, default=None,
+                    help="time the steps from this checkpoint of a run, on the run's config")
     ap.add_argument("--json", action="store_true", help="one JSON object per solver")
     args = ap.parse_args(argv)
-    if args.jacobi_steps is None:
-        args.jacobi_steps = 10 if args.viscous == "explicit" else 0
+    if args.jacobi_steps is None:  # a run's checkpoint is timed with the run's own solvers
+        args.jacobi_steps = 10 if args.viscous == "explicit" and args.checkpoint is None else 0
     runs = [("cg", args.steps)]
     if args.jacobi_steps > 0:
         runs.append(("jacobi", args.jacobi_steps))
     for name, steps in runs:
-        r = measure(name, steps, args.resolution, args.viscous, args.threads, args.warm_steps, args.viscous_form)
+        r = measure(name, steps, args.resolution, args.viscous, args.threads, args.warm_steps, args.viscous_form,
+                    args.checkpoint)
         if args.json:
             print(json.dumps(r))
             continue
         print(f"pressure solver {r['solver']} (viscous {r['viscous']}, {r['viscous_form']} form, "
-              f"{r['threads']} threads)")
+              f"{r['threads']} threads, from {r['from']})")
         print(f"  particles                {r['particles']:>12,d}")
         print(f"  neighbour pairs          {r['pairs']:>12,d}  (listed, skin included)")
         print(f"  pairs in support         {r['support_pairs']:>12,d}  (cached)")
