@@ -22,10 +22,11 @@ from pathlib import Path
 from typing import List, Optional
 
 import typer
+import yaml
 
 from .config.errors import ConfigError
 from .config.identity import config_hash, resolved_yaml
-from .config.loading import load_any, load_case
+from .config.loading import config_from_mapping, load_any, load_case
 from .config.overrides import parse_set_options
 from .config.study import Study, load_study
 
@@ -179,6 +180,31 @@ def load_solver():
     return importlib.import_module("isphcli.simulation")
 
 
+def _goes_further(before, after) -> bool:
+    """Whether the run of config ``after`` goes beyond that of ``before``: a later end or more steps."""
+    more_steps = before.time.max_steps is not None and (after.time.max_steps is None
+                                                        or after.time.max_steps > before.time.max_steps)
+    return after.time.end > before.time.end or more_steps
+
+
+def _final_checkpoint_of(run_file: str, resume: str | None) -> Path:
+    """The final checkpoint kept beside the completed run file ``run_file`` (``isph run --continue``)."""
+    from .output import checkpoint as ckpt
+
+    label = f"--continue {run_file}"
+    if resume is not None:
+        raise ConfigError(label, "", "give --continue RUN.nc or --resume CHECKPOINT, not both")
+    if not Path(run_file).is_file():
+        raise ConfigError(label, "", "no such run file")
+    path = ckpt.checkpoint_path_for(run_file)
+    if not path.exists():
+        raise ConfigError(label, "", f"there is no final checkpoint {path} beside it",
+                          hint="a completed isph run keeps one unless run with --no-final-checkpoint (isph sweep's "
+                               "cases and runs of earlier versions keep none); without it, run the case again with "
+                               "the later time.end")
+    return path
+
+
 def _abandoned_message(checkpoint_path: Path, resume: str | None, part: Path | None = None) -> str:
     """What is left after a second Ctrl-C: the partial run file, the last periodic checkpoint if one was written."""
     text = "isph run: abandoned by a second Ctrl-C; no run file written"
@@ -213,6 +239,13 @@ def run(
                                               "(its config, unless CONFIG is given)"),
     overwrite: bool = typer.Option(False, "--overwrite",
                                    help="replace a completed run file at the output path (refused otherwise)"),
+    continue_: Optional[str] = typer.Option(
+        None, "--continue", metavar="RUN.nc",
+        help="continue the completed run RUN.nc to a later end (--set time.end=T) from the final checkpoint "
+             "kept beside it, RUN.ckpt.npz; the same as --resume RUN.ckpt.npz"),
+    final_checkpoint: bool = typer.Option(
+        True, "--final-checkpoint/--no-final-checkpoint",
+        help="keep a checkpoint <run>.ckpt.npz beside a completed run file, to continue it to a later end"),
 ) -> None:
     """Run one simulation and write its run file (NetCDF-4)."""
     from .output import checkpoint as ckpt
@@ -220,25 +253,28 @@ def run(
     from .record import WRITE_FAILED, FrameSinkError, resumable
 
     try:
-        if config is None and resume is None:
+        if config is None and resume is None and continue_ is None:
             raise ConfigError("isph run", "CONFIG", "missing argument",
-                              hint="give a case config, or --resume CHECKPOINT")
+                              hint="give a case config, or --resume CHECKPOINT, or --continue RUN.nc")
+        if continue_ is not None:
+            resume = str(_final_checkpoint_of(continue_, resume))
+        changed: list[str] = []
         if resume is not None:
             try:
                 saved = ckpt.load_checkpoint(resume)
             except ckpt.CheckpointError as exc:
                 raise ConfigError("--resume", "", str(exc)) from None
             if config is None:
-                if set_:
-                    raise ConfigError("--set", "", "cannot change the config of a resumed run",
-                                      hint="a run continues with the config it started with")
-                case = ckpt.config_of(saved)
+                overrides = parse_set_options(set_)
+                # only the keys a continuation may change pass check_continuation below
+                case = config_from_mapping(yaml.safe_load(saved.config_yaml), overrides, file=resume) \
+                    if overrides else ckpt.config_of(saved)
                 config_path = Path(resume)
             else:
                 config_path = Path(config)
                 case = load_case(config_path, parse_set_options(set_))
             try:
-                ckpt.check_matches(saved, case, resume)
+                changed = ckpt.check_continuation(saved, case, resume)
             except ckpt.CheckpointError as exc:
                 raise ConfigError("--resume", "", str(exc)) from None
         else:
@@ -253,14 +289,18 @@ def run(
             out_path, origin = default_output_path(config_path, case.output.path), "output path"
         check_output_path(out_path, origin=origin)
         checkpoint_path = ckpt.checkpoint_path_for(out_path)
-        stream = RunFileStream(out_path, case, sources=[ckpt.run_path_for(resume)] if resume is not None else [])
+        stream = RunFileStream(out_path, case, sources=[ckpt.run_path_for(resume)] if resume is not None else [],
+                               source_config=ckpt.config_of(saved) if changed else None)
         if resume is not None:
             try:
                 stream.check_resume(saved)
             except ckpt.CheckpointError as exc:
                 raise ConfigError("--resume", "", f"{resume}: {exc}") from None
         _set_threads(threads)
-        if not overwrite:
+        # a run continued to a later end replaces its own run file, which it holds as its first part
+        extends = bool(changed) and _goes_further(ckpt.config_of(saved), case) \
+            and out_path.resolve() == ckpt.run_path_for(resume).resolve()
+        if not overwrite and not extends:
             check_not_completed(out_path, origin=origin)
         simulation = load_solver()
         try:
@@ -282,7 +322,8 @@ def run(
                 record = simulation.run_simulation(
                     case, progress=reporter.update, should_stop=stop, checkpoint_path=checkpoint_path,
                     checkpoint_every_s=checkpoint_every * 60.0 if checkpoint_every else None,
-                    resume_from=saved if resume is not None else None, setup=initial, sink=stream)
+                    resume_from=saved if resume is not None else None, setup=initial, sink=stream,
+                    final_checkpoint=final_checkpoint)
             del initial
             # Still inside StopRequest: a Ctrl-C now does not cut the write short (a second one would).
             written = _finish_or_rescue(stream, record, out_path, reporter)
@@ -297,6 +338,12 @@ def run(
     reporter.finish(record, written)
     if record.status.startswith(WRITE_FAILED):
         reporter.note(f"isph run: {after_write_failure(out_path, written, checkpoint_path)}")
+    elif written is not None and record.status == "completed" and checkpoint_path.exists() \
+            and record.attrs.get("final_checkpoint_time") is not None:
+        size = checkpoint_path.stat().st_size / 2 ** 20
+        reporter.note(f"isph run: final checkpoint {checkpoint_path} ({size:.3g} MiB, the state at t = "
+                      f"{record.attrs['final_checkpoint_time']:.6g}); continue to a later end with: "
+                      f"isph run --continue {written} --set time.end=T")
     elif written is not None and not resumable(record.status):
         # complete, or failed (a resumed run would fail the same way): the checkpoint beside the run file
         # is spent; one given to --resume from elsewhere is left where it is
@@ -402,6 +449,11 @@ def report(
                                                      "(default: the study's sample_time)"),
     reference: Optional[str] = typer.Option(None, "--reference", metavar="NAME",
                                             help="published values to compare with: table1 (default: the study's)"),
+    quantity: Optional[List[str]] = typer.Option(
+        None, "--quantity", metavar="NAME",
+        help="a quantity for the table, its observed order in a resolution or CFL study, and its figures: "
+             "x_c, y_c, u_c, v_c, omega, theta, f_x, f_y, torque, or a series name (body_omega, body_gap, "
+             "kinetic_energy, ...); repeat for more (default orders: y_c, v_c; omega, theta of a rotating body)"),
 ) -> None:
     """Tables and figures from run or study files (never runs anything); the table also goes to standard output."""
     from .studies import report as rep
@@ -422,8 +474,11 @@ def report(
             if option == "--plots" and parent.exists() and not parent.is_dir():
                 raise ConfigError(f"--plots {target}", "", "is a file; give a directory")
         try:
+            quantities = rep.quantity_columns(quantity or [])
             data = rep.read_inputs(paths, lambda m: print(f"isph report: skipped {m}", file=sys.stderr),
                                    sample_time=sample_time, reference=reference)
+            data.quantities = quantities
+            rep.check_recorded(data)
         except rep.ReportError as exc:
             raise _fail(exc) from None
         if data.sample_time is None:

@@ -139,6 +139,7 @@ def run_simulation(
     resume_from=None,
     setup: Setup | None = None,
     sink: FrameSink | None = None,
+    final_checkpoint: bool = False,
 ) -> RunRecord:
     """Run ``config`` to its end time (or ``time.max_steps``, or until ``should_stop()`` says so).
 
@@ -151,6 +152,12 @@ def run_simulation(
     ``OSError`` writing a checkpoint) stops the run with status ``failed: could not write ...`` (``WRITE_FAILED``)
     after writing a checkpoint at ``checkpoint_path`` where it can, to continue once the cause is fixed; one
     from ``sink.start`` is raised: nothing was computed.
+
+    ``final_checkpoint`` (with ``checkpoint_path``): a completed run keeps a checkpoint there from which a run
+    of the same config to a later ``time.end`` continues bitwise as one run straight through. It holds the
+    last state a longer run passes through too: the end itself when the run's steps landed on it as on a
+    sample or frame time, else the state at the last sample or frame time before the end, written when the
+    steps start to aim at the end between two samples. The record says when: ``final_checkpoint_time``.
     """
     from .output import checkpoint as ckpt
 
@@ -172,6 +179,7 @@ def run_simulation(
         record.status = "running"
         record.attrs["restarts"] = int(record.attrs.get("restarts", 0)) + 1
         loop = state.loop
+        off_schedule = ckpt.off_schedule(state)
         sink.start(record, resumed=True)
         t, step, next_sample, next_frame, dt = loop.t, loop.step, loop.next_sample, loop.next_frame, loop.dt
         first_step_s, second_step_s, wall_before = loop.first_step_s, loop.second_step_s, loop.wall_time_s
@@ -192,7 +200,13 @@ def run_simulation(
         first_step_s = second_step_s = None
         dt = 0.0
         wall_before = 0.0
-    first_projection = loop.first_projection if resume_from is not None else None
+        off_schedule = False
+    first_projection, first_dt_cfl = (loop.first_projection, loop.first_dt_cfl) if resume_from is not None \
+        else (None, None)
+    if first_dt_cfl is not None:  # as the first step projected it, to this config's end (a continued run's)
+        first_projection = (end - 0.0) / first_dt_cfl
+    keep_final = final_checkpoint and checkpoint_path is not None
+    final_at = None  # the time of the state in the final checkpoint, once written
     wall0 = time.perf_counter()
     last_report = wall0
     last_checkpoint = wall0
@@ -203,7 +217,8 @@ def run_simulation(
         loop = ckpt.LoopState(t=t, step=step, next_sample=next_sample, next_frame=next_frame, dt=dt,
                               wall_time_s=wall_before + time.perf_counter() - wall0, first_step_s=first_step_s,
                               second_step_s=second_step_s, timer_totals=dict(solver.timer.totals),
-                              first_projection=first_projection)
+                              first_projection=first_projection, first_dt_cfl=first_dt_cfl,
+                              off_schedule=off_schedule)
         record.steps = step
         sink.sync(record)  # the checkpoint counts the frames streamed so far: they must be on disk
         try:
@@ -211,6 +226,15 @@ def run_simulation(
                                  config_yaml=ckpt.resolved_text(config), config_hash=ckpt.state_hash(config))
         except OSError as exc:
             raise _CheckpointUnwritable(checkpoint_path, exc) from exc
+
+    def write_final():
+        """The final checkpoint now; its time, or None (and a note) when it cannot be written: the run goes on."""
+        try:
+            checkpoint_now()
+        except _CheckpointUnwritable as exc:
+            record.attrs["final_checkpoint_error"] = str(exc)
+            return None
+        return t
 
     def write_failed(what: str, exc: BaseException) -> str:
         return f"{WRITE_FAILED} {what}: {exc} (t = {t:.6g}, step {step})"
@@ -222,10 +246,17 @@ def run_simulation(
                 break
             if should_stop is not None and should_stop():
                 record.status = "interrupted"
-                checkpoint_now()
+                if final_at is None:  # else the final checkpoint, at the start of this interval, resumes it
+                    checkpoint_now()
                 break
             if tcfg.max_steps is not None and step >= tcfg.max_steps:
                 break
+            if not off_schedule and end < min(next_sample, next_frame):
+                # from here the steps aim at the end time between two samples, where a run to a later end
+                # takes other steps: the state a longer run passes through is this one
+                if keep_final:
+                    final_at = write_final()
+                off_schedule = True
             dt_cfl = solver.time_step()
             if not (dt_cfl > 0.0 and math.isfinite(dt_cfl)):
                 raise SimulationUnstable(f"time step is {dt_cfl}")
@@ -236,7 +267,7 @@ def run_simulation(
             if tcfg.max_step_factor is not None:
                 projected = step + (end - t) / dt_cfl
                 if first_projection is None:
-                    first_projection = projected
+                    first_projection, first_dt_cfl = projected, dt_cfl
                 elif projected > tcfg.max_step_factor * first_projection:
                     raise SimulationUnstable(
                         f"the time step collapsed to {dt_cfl:.3g}: {projected:.3g} steps projected, more than "
@@ -266,7 +297,7 @@ def run_simulation(
                 progress(ProgressInfo(t, end, step, dt, P.count, elapsed, P.count * step / max(elapsed, 1e-12),
                                       int(solver.pressure_iterations)))
             if checkpoint_every_s is not None and now - last_checkpoint >= checkpoint_every_s \
-                    and sink.error is None:
+                    and sink.error is None and final_at is None:
                 checkpoint_now()
                 last_checkpoint = time.perf_counter()
         if sink.error is not None:
@@ -277,6 +308,8 @@ def run_simulation(
                 checkpoint_error = exc
         elif record.status == "running":
             record.status = "completed"
+            if keep_final and final_at is None and not off_schedule:
+                final_at = write_final()  # before a last sample or frame off the sampling grid
     except SimulationUnstable as exc:
         record.status = f"failed: {exc} (t = {t:.6g}, step {step})"
     except _CheckpointUnwritable as exc:  # an earlier checkpoint, if any, is whole
@@ -298,6 +331,8 @@ def run_simulation(
         # the record holds the whole run; a stopped run's checkpoint was written before this last sample
         record.status = write_failed("the run file", sink.error)
     record.phase_times_s = dict(solver.timer.totals)
+    if final_at is not None and record.status == "completed":
+        record.attrs["final_checkpoint_time"] = final_at
     record.attrs.update({
         "neighbour_builds": solver.nl.builds,
         "pressure_preconditioner_setups": solver.pressure_solver.setups,

@@ -102,7 +102,7 @@ def fake_simulation_module(status: str = "completed", before_step=None) -> types
         return {"particles": {"fluid": 40, "solid": 10, "wall": 5}, "dx": config.numerics.dx, "h": config.numerics.h}
 
     def run_simulation(config, *, progress=None, progress_interval_s=0.5, should_stop=None, checkpoint_path=None,
-                       checkpoint_every_s=None, resume_from=None, setup=None, sink=None):
+                       checkpoint_every_s=None, resume_from=None, setup=None, sink=None, final_checkpoint=False):
         module.calls.append(config)
         record = synthetic_record(n_samples=0, n_frames=0, bodies=[b.name for b in config.bodies])
         record.status = "running"

@@ -11,6 +11,12 @@ when the checkpoint is written, and the checkpoint counts them (``RunRecord.fram
 holding them, so its size does not grow with the film. It is one ``.npz`` file of plain numeric arrays and
 a JSON header, written under a temporary name and renamed when complete. It holds no pickled object, and
 a file that does is refused: loading never runs code from the file.
+
+A completed ``isph run`` keeps a final checkpoint (``run_simulation(final_checkpoint=True)``), from which the run
+continues to a later ``time.end`` bitwise as one run straight through; a continuation may change only
+``CONTINUATION_KEYS`` (``check_continuation``). It holds the last state a longer run passes through as well,
+so it is written at the end, or, when the last steps aimed at the end between two samples, at the sample
+or frame time before them (``LoopState.off_schedule``).
 """
 
 from __future__ import annotations
@@ -28,8 +34,14 @@ from .. import __version__
 from ..record import RunRecord
 from .atomic import atomic_path
 
-FORMAT = 3  # 3 may count frames streamed to the run file; 1 stored the AMG hierarchy pickled and is refused
-READS = (2, 3)  # a format-2 checkpoint holds all its frames: it resumes as one that streamed none
+# 4 says whether the steps aimed at the end time (off_schedule) and the first CFL step; 3 may count frames
+# streamed to the run file; 1 stored the AMG hierarchy pickled and is refused
+FORMAT = 4
+READS = (2, 3, 4)  # a format-2 checkpoint holds all its frames: it resumes as one that streamed none
+# what a continued run may change (``isph run --resume CKPT --set time.end=T``): none of it changes the steps
+# up to the checkpoint's time, so the continued run is bitwise the run straight through. time.interval and
+# time.frame_interval are not among them: the steps land on the sample and frame times.
+CONTINUATION_KEYS = ("time.end", "time.max_steps", "output.path", "output.compression", "title")
 CHECKPOINT_SUFFIX = ".ckpt.npz"
 
 # RunRecord fields that are lists of per-sample values (scalars or arrays)
@@ -71,6 +83,10 @@ class LoopState:
     second_step_s: float | None = None
     timer_totals: dict = field(default_factory=dict)
     first_projection: float | None = None  # the step count projected at the first step (time.max_step_factor)
+    first_dt_cfl: float | None = None  # the CFL step of the first step, to project to a continued run's end
+    # whether the steps so far aimed at the end time between two samples (then a run to a later end differs from
+    # here on); None: a checkpoint of an earlier format (``off_schedule`` tells from its loop state)
+    off_schedule: bool | None = None
 
 
 @dataclass
@@ -116,6 +132,74 @@ def check_matches(checkpoint: "Checkpoint", config, path) -> None:
         raise CheckpointError(f"{path}: the checkpoint is of another config (config_hash "
                               f"{checkpoint.config_hash[:12]}…, this config {expected[:12]}…); "
                               f"resume it with the config stored in it, or start afresh")
+
+
+def _flat(node, prefix=""):
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _flat(v, f"{prefix}{k}.")
+    elif isinstance(node, list) and node and all(isinstance(v, dict) for v in node):
+        for i, v in enumerate(node):
+            yield from _flat(v, f"{prefix}{i}.")
+    else:
+        yield prefix[:-1], node
+
+
+def changed_keys(before, after) -> list[tuple[str, object, object]]:
+    """The dotted keys whose values differ between two configs: (key, before, after), in the models' order."""
+    a, b = dict(_flat(before.model_dump(mode="json"))), dict(_flat(after.model_dump(mode="json")))
+    return [(k, a.get(k), b.get(k)) for k in dict.fromkeys([*a, *b]) if a.get(k) != b.get(k)]
+
+
+def off_schedule(checkpoint: "Checkpoint") -> bool:
+    """Whether the run's steps up to the checkpoint aimed at its end time between two samples (a run to a
+    later end took other steps). Told by a checkpoint of format 4; for an earlier one, from its loop state:
+    inside an interval whose next sample and frame lie beyond the end."""
+    from ..config.loading import read_resolved
+
+    loop = checkpoint.loop
+    if loop.off_schedule is not None:
+        return bool(loop.off_schedule)
+    stored = read_resolved(checkpoint.config_yaml)
+    if stored is None:
+        return True
+    at_boundary = loop.t == 0.0 or (checkpoint.record.time and checkpoint.record.time[-1] == loop.t)
+    return stored.time.end < min(loop.next_sample, loop.next_frame) and not at_boundary
+
+
+def check_continuation(checkpoint: "Checkpoint", config, path) -> list[str]:
+    """The keys in which ``config`` continues the run of ``checkpoint`` differently (``CONTINUATION_KEYS``
+    only, e.g. a later ``time.end``); ``CheckpointError`` naming the key for any other difference, for an end
+    before the checkpoint's time and for a new end after steps aimed at the old one."""
+    from ..config.loading import read_resolved
+
+    if checkpoint.config_hash == state_hash(config):
+        return []
+    stored = read_resolved(checkpoint.config_yaml)
+    if stored is None:
+        raise CheckpointError(f"{path}: the checkpoint is of another config, which this version cannot read "
+                              f"(config_hash {checkpoint.config_hash[:12]}…); start afresh")
+    changes = changed_keys(_state_config(stored), _state_config(config))
+    refused = [c for c in changes if c[0] not in CONTINUATION_KEYS]
+    if refused:
+        text = "; ".join(f"{k} is {a!r} there and {b!r} here" for k, a, b in refused)
+        raise CheckpointError(
+            f"{path}: the checkpoint is of another config: {text}. A continued run may change only "
+            f"{', '.join(CONTINUATION_KEYS)} (allowed keys); anything else changes the steps already taken "
+            f"(time.interval and time.frame_interval too: the steps land on the sample times): run it afresh "
+            f"with the new value, or resume it with the config stored in it")
+    keys = [k for k, _, _ in changes]
+    if "time.end" in keys and checkpoint.loop is not None:
+        t = checkpoint.loop.t
+        if config.time.end < t:
+            raise CheckpointError(f"{path}: time.end = {config.time.end:g} is before the checkpoint's time "
+                                  f"t = {t:.9g} (allowed: time.end ≥ {t:.9g})")
+        if off_schedule(checkpoint):
+            raise CheckpointError(
+                f"{path}: time.end: the checkpoint (t = {t:.9g}) was written after the run's steps began to aim at "
+                f"its end time {stored.time.end:g} between two samples, where a run to a later end takes other "
+                f"steps; continue from the final checkpoint a completed isph run keeps, or run afresh")
+    return keys
 
 
 def config_of(checkpoint: "Checkpoint"):
@@ -285,4 +369,5 @@ def restore_solver(solver, checkpoint: Checkpoint) -> None:
 
 
 __all__ = ["save_checkpoint", "load_checkpoint", "restore_solver", "checkpoint_path_for", "run_path_for",
-           "Checkpoint", "CheckpointError", "LoopState"]
+           "check_continuation", "changed_keys", "off_schedule", "CONTINUATION_KEYS", "Checkpoint", "CheckpointError",
+           "LoopState"]

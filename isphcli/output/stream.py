@@ -231,12 +231,16 @@ class RunFileStream(FrameSink):
 
     ``sources``: more run files (or their ``.part``) where a resumed run may find its first frames, besides
     ``path`` and its ``.part`` (``isph run --resume`` adds the run file beside the checkpoint).
+    ``source_config``: the config those files were written with, when it is not ``config``: a continued run's
+    checkpoint's, whose ``time.end`` was earlier (``checkpoint.CONTINUATION_KEYS``).
     """
 
-    def __init__(self, path: str | os.PathLike, config: CaseConfig, *, sources=(), sync_every_s: float = 5.0):
+    def __init__(self, path: str | os.PathLike, config: CaseConfig, *, sources=(), sync_every_s: float = 5.0,
+                 source_config: CaseConfig | None = None):
         self.path = Path(path)
         self.part = part_path_for(self.path)
         self.config = config
+        self.source_config = source_config if source_config is not None else config
         self.sync_every_s = sync_every_s
         self.record: RunRecord | None = None  # the record of the run, once started
         candidates = [self.part, self.path]
@@ -255,7 +259,7 @@ class RunFileStream(FrameSink):
                 return False
             times = np.asarray(nc["frame_time"][:], dtype=np.float64)
             return times.size >= n and np.array_equal(times[:n], np.asarray(record.frame_time[:n], np.float64)) \
-                and same_run(str(nc.getncattr("config")), str(nc.getncattr("config_hash")), self.config)
+                and same_run(str(nc.getncattr("config")), str(nc.getncattr("config_hash")), self.source_config)
         except Exception:  # a damaged file: not a source
             return False
 

@@ -5,21 +5,31 @@ with the study's metadata from ``sweep.json``; their ``study.nc`` when there are
 cannot be read is named on standard error and skipped.
 
 The table has one row per case and body, with the varied parameters, the status and x_c, y_c, u_c, v_c,
-ω at the sample time (linear interpolation in time; empty when the case did not reach it). Then:
+ω (``omega``), θ (``theta``) at the sample time (linear interpolation in time; empty when the case did not reach
+it). A body's motion (``bodies[].motion`` of the run's resolved config) decides which apply: a ``free`` body has
+them all; a ``rotating`` one (its centre held) only ω and θ, and f_x, f_y, the force that holds it; a ``fixed`` one
+none of the motion's, and f_x, f_y and the torque. Columns that apply to no row are left out. Each quantity named
+with ``--quantity`` (``QUANTITIES``) adds its column. Then:
 
 * Table-1 studies (``reference: table1``): the paper's y_c and v_c for the case's scheme and viscosity
   ratio, and the relative differences (value − paper)/|paper| — comparison (a); and comparison (b): the
   time ``t_pass`` at which the disc passes the paper's y_c (first downward crossing, linear
   interpolation; empty if never), v_c at that moment and its relative difference to the paper's v_c.
-* Resolution and CFL studies (``numerics.resolution`` or ``numerics.cfl`` varied): ``change_y_c`` /
-  ``change_v_c`` (the value minus that of the next finer level) and, on the finest row of each group of
-  otherwise equal cases, the observed order of convergence ``order_y_c`` / ``order_v_c`` from the three
+* Resolution and CFL studies (``numerics.resolution`` or ``numerics.cfl`` varied): for each quantity named
+  with ``--quantity`` (default y_c and v_c, and ω and θ for a body that only rotates) ``change_<q>`` (the value
+  minus that of the next finer level) and, on the finest row of each group of
+  otherwise equal cases, the observed order of convergence ``order_<q>`` from the three
   finest levels by Richardson's relation (f₁ − f₂)/(f₂ − f₃) = (h₁ᵖ − h₂ᵖ)/(h₂ᵖ − h₃ᵖ), solved for p, with
   h = 1/resolution or h = cfl (for a constant ratio r = h₁/h₂ = h₂/h₃: p = ln((f₁ − f₂)/(f₂ − f₃))/ln r);
   empty when the three values do not converge monotonically.
 * Sampled studies (``sample:``): a ``sample`` column (the case's index in the design), and beside the
   table the statistics of each quantity and its sensitivity to each sampled key, with two figures
   (``uq.py``).
+
+Figures: each quantity against time for the bodies it applies to, the bodies' paths inside the domain's walls
+(equal aspect, each body's outline at its last sample), forces and diagnostics, and for a grid study each
+quantity at the sample time against each varied numeric parameter (``against_<parameter>.png``, one line per
+value of the other varied keys, the published values beside them where the study has a reference).
 """
 
 from __future__ import annotations
@@ -54,6 +64,16 @@ from .figures import body_lines, finish
 CONVERGENCE_KEYS = {"numerics.resolution": "resolution", "numerics.cfl": "cfl"}
 MOTION_THRESHOLD = 1e-6
 
+# the per-body quantities of the table by their short names: column -> series
+QUANTITIES = {"x_c": "body_x", "y_c": "body_y", "u_c": "body_u", "v_c": "body_v", "omega": "body_omega",
+              "theta": "body_theta", "f_x": "body_fx", "f_y": "body_fy", "torque": "body_torque"}
+ALIASES = {"ω": "omega", "θ": "theta", "fx": "f_x", "fy": "f_y"}
+TRANSLATION = ("x_c", "y_c", "u_c", "v_c")
+ROTATION = ("omega", "theta")
+TABLE_QUANTITIES = TRANSLATION + ROTATION  # the table's columns for every body their motion allows
+HELD_QUANTITIES = {"rotating": ("f_x", "f_y"), "fixed": ("f_x", "f_y", "torque")}  # what holds a body
+DEFAULT_ORDERS = {"free": ("y_c", "v_c"), "rotating": ("omega", "theta"), "fixed": ()}
+
 
 class ReportError(Exception):
     """Nothing left to report, or an output that cannot be written."""
@@ -78,6 +98,60 @@ class ReportInput:
     sample_time: float | None
     reference: str | None
     sample: Sample | None = None  # a sampled study's design
+    quantities: list[str] = field(default_factory=list)  # columns named with --quantity (``quantity_columns``)
+
+
+def quantity_columns(names: list[str]) -> list[str]:
+    """The table columns of the quantities named with ``--quantity``: a short name (x_c, y_c, u_c, v_c, omega,
+    theta, f_x, f_y, torque; ω, θ, fx, fy) or the name of any recorded series (``output/series.py``: body_omega,
+    body_gap, kinetic_energy, max_divergence, ...), whose column is its short name where it has one.
+    ``ReportError`` naming the allowed names for any other."""
+    by_series = {series: col for col, series in QUANTITIES.items()}
+    out = []
+    for name in names:
+        key = ALIASES.get(name, name)
+        if key in QUANTITIES:
+            col = key
+        elif key in BODY_SERIES + TIME_SERIES:
+            col = by_series.get(key, key)
+        else:
+            raise ReportError(f"--quantity: {name!r} is not a quantity isph records; allowed: "
+                              f"{', '.join(QUANTITIES)} (short names), or a series name: "
+                              f"{', '.join(BODY_SERIES + TIME_SERIES)}")
+        if col not in out:
+            out.append(col)
+    return out
+
+
+def check_recorded(data) -> None:
+    """``ReportError`` for a quantity named with ``--quantity`` that no input case recorded, naming the inputs."""
+    for col in data.quantities:
+        if not any(c.series.get(series_of(col)) is not None for c in data.cases):
+            sources = ", ".join(dict.fromkeys(c.source for c in data.cases))
+            raise ReportError(f"--quantity {col}: no input records {series_of(col)} ({sources}); the series a run "
+                              f"records are listed in docs/outputs.md, Run file")
+
+
+def series_of(column: str) -> str:
+    """The recorded series behind a table column (``y_c`` -> ``body_y``; a series name is its own)."""
+    return QUANTITIES.get(column, column)
+
+
+def body_motion(case, body: str) -> str:
+    """``free``, ``rotating`` or ``fixed``: the motion of ``body`` in the case's resolved config."""
+    for b in case.config.get("bodies") or []:
+        if isinstance(b, dict) and b.get("name") == body:
+            return str(b.get("motion") or "free")
+    return "free"
+
+
+def applies(column: str, motion: str) -> bool:
+    """Whether a body of this motion has the quantity: translation only when free, rotation unless fixed."""
+    if column in TRANSLATION:
+        return motion == "free"
+    if column in ROTATION:
+        return motion != "fixed"
+    return True
 
 
 # --------------------------------------------------------------------------------------------- reading
@@ -269,12 +343,19 @@ def build_table(data: ReportInput) -> tuple[list[str], list[dict]]:
                 row["sample"] = sample_index(c.case_id)
             for key in data.varied_keys:
                 row[names[key]] = c.params.get(key)
-            row.update(status=c.status, body=body, t_last=float(c.time[-1]) if c.time.size else math.nan,
+            motion = body_motion(c, body)
+            row.update(status=c.status, body=body, motion=motion,
+                       t_last=float(c.time[-1]) if c.time.size else math.nan,
                        sample_time=t_s if t_s is not None else math.nan)
-            for col, name in (("x_c", "body_x"), ("y_c", "body_y"), ("u_c", "body_u"), ("v_c", "body_v"),
-                              ("omega", "body_omega")):
-                s = c.series.get(name)
-                row[col] = value_at(c.time, s[:, b], t_s) if (s is not None and t_s is not None) else math.nan
+            for col in dict.fromkeys(TABLE_QUANTITIES + HELD_QUANTITIES.get(motion, ()) + tuple(data.quantities)):
+                if not applies(col, motion):
+                    row[col] = None  # not a quantity of this body: the column is left out where no body has it
+                    continue
+                s = c.series.get(series_of(col))
+                if s is None or t_s is None:
+                    row[col] = math.nan
+                else:
+                    row[col] = value_at(c.time, s[:, b] if s.ndim == 2 else s, t_s)
             if table1:
                 row.update(table1_columns(c, b, row, crossing_time, value_at, relative_difference))
             extra = BENCHMARK_COLUMNS.get(data.reference)
@@ -283,6 +364,9 @@ def build_table(data: ReportInput) -> tuple[list[str], list[dict]]:
             rows.append(row)
     _convergence_columns(data, rows, names)
     columns = list(dict.fromkeys(k for r in rows for k in r))
+    # a quantity no body has (a held body's trajectory), and the motion when every body is free
+    columns = [k for k in columns if any(r.get(k) is not None for r in rows)
+               and not (k == "motion" and all(r.get(k) == "free" for r in rows))]
     return columns, rows
 
 
@@ -301,7 +385,9 @@ def _convergence_columns(data: ReportInput, rows: list[dict], names: dict) -> No
             # coarse to fine: h = 1/resolution or h = cfl, decreasing
             spacing = (lambda r: 1.0 / float(r[col])) if label == "resolution" else (lambda r: float(r[col]))
             group.sort(key=spacing, reverse=True)
-            for q in ("y_c", "v_c"):
+            motion = group[0].get("motion", "free")
+            wanted = data.quantities or DEFAULT_ORDERS.get(motion, ())
+            for q in (q for q in wanted if applies(q, motion)):
                 for i, r in enumerate(group):
                     nxt = group[i + 1][q] if i + 1 < len(group) else math.nan
                     r[f"change_{q}"] = r[q] - nxt if i + 1 < len(group) else math.nan
@@ -336,9 +422,14 @@ def write_csv(path: Path, columns, rows) -> Path:
 # -------------------------------------------------------------------------------------------- figures
 
 _FIGURES = (("y_c", "body_y", "centre height y_c (L)"), ("v_c", "body_v", "vertical velocity v_c (U)"),
-            ("x_c", "body_x", "horizontal position x_c (L)"), ("omega", "body_omega", "angular velocity ω (U/L)"))
+            ("x_c", "body_x", "horizontal position x_c (L)"), ("omega", "body_omega", "angular velocity ω (U/L)"),
+            ("theta", "body_theta", "orientation θ (rad)"))
 _TABLE1_LABELS = {"y_c": "disc centre height y_c / D", "v_c": "vertical velocity v_c / √(gD)",
-                  "x_c": "horizontal position x_c / D", "omega": "angular velocity ω / √(g/D)"}
+                  "x_c": "horizontal position x_c / D", "omega": "angular velocity ω / √(g/D)",
+                  "theta": "orientation θ (rad)"}
+_AXIS_LABELS = {label: text for label, _, text in _FIGURES} | {
+    "u_c": "horizontal velocity u_c (U)", "f_x": "x-force f_x (ρ_f U² L)", "f_y": "y-force f_y (ρ_f U² L)",
+    "torque": "torque (ρ_f U² L²)"}
 # the panels of the generic series figures: file -> ((series, axis label), ...)
 _PANELS = {
     "forces.png": (("body_fx", "x-force (ρ_f U² L)"), ("body_fy", "y-force (ρ_f U² L)"),
@@ -361,22 +452,148 @@ def _moves(data: ReportInput, name: str) -> bool:
     return False
 
 
+def _domain(config: dict) -> tuple[float, float, bool, bool] | None:
+    d = config.get("domain") or {}
+    try:
+        return float(d["width"]), float(d["height"]), bool(d.get("periodic_x")), bool(d.get("periodic_y"))
+    except (KeyError, TypeError, ValueError):
+        return None
+
+
+def _outline(body: dict, x: float, y: float, theta: float):
+    """The body's outline at (x, y), turned by θ from its initial angle, as a matplotlib patch."""
+    from matplotlib.patches import Ellipse
+
+    d = float(body.get("diameter", 1.0))
+    r = float(body.get("aspect_ratio", 1.0))
+    angle = float(body.get("angle", 0.0)) + math.degrees(theta if math.isfinite(theta) else 0.0)
+    return Ellipse((x, y), d, d / r, angle=angle, fill=False, lw=0.8)
+
+
+def _path_figure(data: ReportInput, plt):
+    """The paths of the bodies that translate (motion free), inside the domain's walls (the fluid region
+    [0, width] × [0, height]; a periodic axis has none), at equal scale, with each body's outline at its last
+    sample; None when no body translates."""
+    lines = [(c, b, tag, colour, style) for c, b, tag, colour, style in body_lines(data.cases, plt, with_status=False)
+             if body_motion(c, c.bodies[b]) == "free" and c.series.get("body_x") is not None
+             and c.series.get("body_y") is not None]
+    if not lines:
+        return None
+    drawn = list({id(c): c for c, *_ in lines}.values())
+    domains = list(dict.fromkeys(d for d in (_domain(c.config) for c in drawn) if d is not None))
+    xs = [c.series["body_x"][:, b] for c, b, *_ in lines]
+    ys = [c.series["body_y"][:, b] for c, b, *_ in lines]
+    lo_x, hi_x = float(np.nanmin([np.nanmin(v) for v in xs])), float(np.nanmax([np.nanmax(v) for v in xs]))
+    lo_y, hi_y = float(np.nanmin([np.nanmin(v) for v in ys])), float(np.nanmax([np.nanmax(v) for v in ys]))
+    for w, h, _, _ in domains:
+        lo_x, hi_x, lo_y, hi_y = min(lo_x, 0.0), max(hi_x, w), min(lo_y, 0.0), max(hi_y, h)
+    span_x, span_y = max(hi_x - lo_x, 1e-9), max(hi_y - lo_y, 1e-9)
+    height = 7.0
+    width = min(14.0, max(4.0, height * span_x / span_y + 1.5))
+    fig, ax = plt.subplots(figsize=(width, height), dpi=120)
+    walls = False
+    for w, h, px, py in domains:
+        if not px:
+            for x in (0.0, w):
+                ax.plot([x, x], [0.0, h], color="0.25", lw=2.0, label=None if walls else "walls")
+                walls = True
+        if not py:
+            for y in (0.0, h):
+                ax.plot([0.0, w], [y, y], color="0.25", lw=2.0, label=None if walls else "walls")
+                walls = True
+    bodies = {}
+    for c, b, tag, colour, style in lines:
+        x, y = c.series["body_x"][:, b], c.series["body_y"][:, b]
+        ax.plot(x, y, color=colour, ls=style, lw=1.2, label=tag)
+        ax.plot(x[0], y[0], "o", color=colour, ms=3)
+        bodies = {str(v.get("name")): v for v in c.config.get("bodies") or [] if isinstance(v, dict)}
+        spec = bodies.get(c.bodies[b])
+        ok = np.nonzero(np.isfinite(x) & np.isfinite(y))[0]
+        if spec is not None and ok.size:
+            k = int(ok[-1])
+            theta = c.series.get("body_theta")
+            patch = _outline(spec, float(x[k]), float(y[k]), float(theta[k, b]) if theta is not None else 0.0)
+            patch.set_edgecolor(colour)
+            ax.add_patch(patch)
+    pad = 0.02 * max(span_x, span_y)
+    ax.set_xlim(lo_x - pad, hi_x + pad)
+    ax.set_ylim(lo_y - pad, hi_y + pad)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_xlabel("x (L)")
+    ax.set_ylabel("y (L)")
+    finish(fig, ax, "body paths (dots: start; outlines: the last sample)")
+    return fig
+
+
+def _parameter_figures(data: ReportInput, rows: list[dict], plt) -> list:
+    """For a grid study, each quantity at the sample time against each varied numeric parameter: one figure
+    per parameter, a panel per quantity, one line per value of the other varied keys (and per body), the
+    published value beside each point where the row has one (``paper_<q>``, Table 1)."""
+    if data.sample is not None or len(data.cases) < 2:
+        return []
+    names = parameter_names(data.varied_keys)
+    quantities = data.quantities or [q for q in ("y_c", "v_c", "omega", "theta")
+                                     if any(applies(q, r.get("motion", "free")) and
+                                            (q in ("y_c", "v_c") or r.get("motion") == "rotating") for r in rows)]
+    figures = []
+    for key in data.varied_keys:
+        col = names[key]
+        values = [r.get(col) for r in rows]
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values) \
+                or len(set(values)) < 2:
+            continue
+        panels = [q for q in quantities if any(isinstance(r.get(q), float) and math.isfinite(r[q]) for r in rows)]
+        if not panels:
+            continue
+        others = [names[k] for k in data.varied_keys if k != key]
+        groups: dict[tuple, list[dict]] = {}
+        for r in rows:
+            groups.setdefault(tuple(str(r.get(o)) for o in others) + (r["body"],), []).append(r)
+        many_bodies = len({r["body"] for r in rows}) > 1
+        fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.6 * len(panels) + 0.8), dpi=120, sharex=True,
+                                 squeeze=False)
+        at = f"t = {data.sample_time:g}" if data.sample_time is not None else "the last sample"
+        cmap = plt.get_cmap("tab10")
+        positive = all(float(v) > 0 for v in values)
+        log = positive and max(values) / min(values) >= 10.0
+        for ax, q in zip(axes[:, 0], panels):
+            marked = False
+            for i, (group, members) in enumerate(groups.items()):
+                members = sorted(members, key=lambda r: float(r[col]))
+                x = [float(r[col]) for r in members]
+                y = [r[q] if isinstance(r.get(q), float) else math.nan for r in members]
+                if not any(math.isfinite(v) for v in y):
+                    continue
+                label = ", ".join(f"{o} = {g}" for o, g in zip(others, group[:-1])) or "isph"
+                if many_bodies:
+                    label += f" {group[-1]}"
+                colour = cmap(i % 10)
+                ax.plot(x, y, "o-", color=colour, ms=4, lw=1.2, label=label)
+                paper = [r.get(f"paper_{q}") for r in members]
+                if any(isinstance(v, float) and math.isfinite(v) for v in paper):
+                    ax.plot(x, [v if isinstance(v, float) else math.nan for v in paper], "s", mfc="none", mec=colour,
+                            ms=7, mew=1.5, ls="none", label=None if marked else "published")
+                    marked = True
+            if log:
+                ax.set_xscale("log")
+            ax.set_ylabel(f"{(_TABLE1_LABELS if data.reference == 'table1' else _AXIS_LABELS).get(q, q)} at {at}",
+                          fontsize=8)
+            ax.grid(True, alpha=0.3, which="both")
+            ax.legend(fontsize=6)
+        axes[-1, 0].set_xlabel(f"{col} ({key})")
+        axes[0, 0].set_title(f"at {at}, against {col}" + (" (squares: the paper's Table 1)"
+                                                         if data.reference == "table1" else ""), fontsize=10)
+        fig.tight_layout()
+        figures.append((fig, f"against_{col}.png"))
+    return figures
+
+
 def _series_figures(data: ReportInput, plt) -> list:
     """The x–y path of every body, its force and torque, and the solver's diagnostics against time."""
     figures = []
-    if any(c.series.get("body_x") is not None and c.bodies for c in data.cases):
-        fig, ax = plt.subplots(figsize=(5.5, 7), dpi=120)
-        for c, b, tag, colour, style in body_lines(data.cases, plt, with_status=False):
-            x, y = c.series.get("body_x"), c.series.get("body_y")
-            if x is None or y is None:
-                continue
-            ax.plot(x[:, b], y[:, b], color=colour, ls=style, lw=1.2, label=tag)
-            ax.plot(x[0, b], y[0, b], "o", color=colour, ms=3)
-        ax.set_aspect("equal", adjustable="datalim")
-        ax.set_xlabel("x (L)")
-        ax.set_ylabel("y (L)")
-        finish(fig, ax, "body paths (dots: start)")
-        figures.append((fig, "path.png"))
+    path = _path_figure(data, plt)
+    if path is not None:
+        figures.append((path, "path.png"))
     cmap = plt.get_cmap("tab10")
     for name, panels in _PANELS.items():
         present = [(s, label) for s, label in panels if any(c.series.get(s) is not None for c in data.cases)]
@@ -414,16 +631,16 @@ def write_figures(data: ReportInput, out_dir: Path) -> list[Path]:
     table1 = data.reference == "table1"
     written = []
     for label, name, ylabel in _FIGURES:
-        if label in ("x_c", "omega") and not _moves(data, name):
+        if label in ("x_c", "omega", "theta") and not _moves(data, name):
             continue
-        if not any(c.series.get(name) is not None for c in data.cases if c.time.size):
-            continue  # no case recorded this quantity: no empty figure
+        lines = [line for line in body_lines(data.cases, plt) if line[0].series.get(name) is not None
+                 and applies(label, body_motion(line[0], line[0].bodies[line[1]]))]
+        if not lines:
+            continue  # no case recorded this quantity for a body it applies to: no empty figure
         fig, ax = plt.subplots(figsize=(8, 5), dpi=120)
         marked = False
-        for c, b, tag, colour, style in body_lines(data.cases, plt):
+        for c, b, tag, colour, style in lines:
             s = c.series.get(name)
-            if s is None:
-                continue
             ax.plot(c.time, s[:, b], color=colour, lw=1.4, ls=style, label=tag)
             if b == 0 and table1 and label in ("y_c", "v_c") and data.sample_time is not None:
                 ref = table1_reference(c)
@@ -448,9 +665,10 @@ def write_figures(data: ReportInput, out_dir: Path) -> list[Path]:
         _, rows = build_table(data)
         written += uq.write_figures(rows, data.sample, data.varied_keys, out_dir, sample_time=data.sample_time)
     figures = _series_figures(data, plt)
+    _, rows = build_table(data)
+    figures += _parameter_figures(data, rows, plt)
     extra = BENCHMARK_FIGURES.get(data.reference)
     if extra is not None:
-        _, rows = build_table(data)
         figures += extra(data, rows, plt)
     if figures:
         for fig, name in figures:
@@ -510,4 +728,4 @@ def text_table(columns: list[str], rows: list[dict], width: int | None = None,
 
 
 __all__ = ["read_inputs", "build_table", "write_csv", "write_figures", "uq_tables", "uq_csv_paths", "observed_order",
-           "crossing_time", "value_at", "ReportError", "table_csv", "text_table"]
+           "crossing_time", "value_at", "ReportError", "table_csv", "text_table", "quantity_columns", "QUANTITIES"]

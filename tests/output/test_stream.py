@@ -188,7 +188,7 @@ def test_isph_run_resume_completes_a_stopped_streamed_run_or_refuses_without_its
     refused = CliRunner().invoke(app, ["run", "--resume", str(checkpoint), "--quiet"])
     assert refused.exit_code == 2 and "start the run afresh" in refused.output, refused.output
     moved.rename(target)
-    done = CliRunner().invoke(app, ["run", "--resume", str(checkpoint), "--quiet"])
+    done = CliRunner().invoke(app, ["run", "--resume", str(checkpoint), "--quiet", "--no-final-checkpoint"])
     assert done.exit_code == 0, done.output
     assert_same_run_file(whole, target, ignore=("restarts",))
     assert not checkpoint.exists() and not part_path_for(target).exists()

@@ -106,7 +106,7 @@ def test_an_io_error_mid_run_ends_cleanly_and_the_kept_checkpoint_continues_the_
     assert state.record.frames_streamed == 3 and len(state.record.particle_x) == 1
 
     monkeypatch.undo()  # the device works again
-    done = CliRunner().invoke(app, ["run", "--resume", str(checkpoint), "--quiet"])
+    done = CliRunner().invoke(app, ["run", "--resume", str(checkpoint), "--quiet", "--no-final-checkpoint"])
     assert done.exit_code == 0, done.output
     assert_same_run_file(whole, out / "run.nc", ignore=("restarts",))
     assert not checkpoint.exists() and not part_path_for(out / "run.nc").exists()

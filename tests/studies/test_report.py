@@ -99,9 +99,10 @@ def test_table1_report_csv_and_figures(table1_study, tmp_path):
         assert float(r["t_pass"]) == pytest.approx((16 - py) / rate, rel=1e-5)
         assert float(r["rel_diff_v_c_at_pass"]) == pytest.approx((-rate - pv) / abs(pv), rel=1e-4)
     names = sorted(p.name for p in figs.glob("*.png"))
-    # x_c does not move; ω of the WAM case does; the paths, forces and the solver's diagnostics are drawn from the
-    # series there are
-    assert names == ["diagnostics.png", "forces.png", "omega.png", "path.png", "v_c.png", "y_c.png"]
+    # x_c and θ do not move; ω of the WAM case does; the paths, forces and the solver's diagnostics are drawn from
+    # the series there are; y_c and v_c at t = 30 against λ_μ (tests/studies/test_report_bodies.py)
+    assert names == ["against_viscosity_ratio.png", "diagnostics.png", "forces.png", "omega.png", "path.png",
+                     "v_c.png", "y_c.png"]
     import matplotlib.image as mpimg
 
     for p in figs.glob("*.png"):
@@ -125,7 +126,8 @@ def test_figures_plot_every_case_and_mark_the_papers_values(table1_study, tmp_pa
     monkeypatch.setattr(Figure, "savefig", capture)
     data = rep.read_inputs([table1_study / "study.nc"], warn=pytest.fail)
     written = rep.write_figures(data, tmp_path / "figs")
-    assert [p.name for p in written] == ["y_c.png", "v_c.png", "omega.png", "path.png", "forces.png", "diagnostics.png"]
+    assert [p.name for p in written] == ["y_c.png", "v_c.png", "omega.png", "path.png", "forces.png", "diagnostics.png",
+                                         "against_viscosity_ratio.png"]
     y_label = "disc centre height y_c / D"
     curves = {label: (x, y) for label, x, y in drawn[y_label] if label in RATES}
     assert set(curves) == set(RATES)
