@@ -1,6 +1,6 @@
 # A disc settling in creeping flow on the axis of a closed 8 × 32 box (docs/cases.md, SDD in creeping flow): the
 # SDD's disc and channel at Re = 0.1, released at the box's centre, so that its settling speed can be compared with
-# the exact Stokes speed of the same box (report reference 'creeping_settling'; isphcli/stokes_reference.py).
+# the exact Stokes speed of the same box (report reference 'creeping_settling'; isphcli/creeping_flow.py).
 # The particle Reynolds number is about 2e-4. About a minute on one core (1:08 beside other runs).
 case: sdd
 title: Disc settling in creeping flow (closed 8 x 32 box), WHM, viscosity ratio 100

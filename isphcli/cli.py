@@ -457,7 +457,7 @@ def report(
 ) -> None:
     """Tables and figures from run or study files (never runs anything); the table also goes to standard output."""
     from .studies import report as rep
-    from .studies.reference import REFERENCES
+    from .studies.published import REFERENCES
 
     try:
         if reference is not None and reference not in REFERENCES:

@@ -55,9 +55,9 @@ from ..output.runfile import RunFileError, read_run_file
 from .assemble import differing_keys, parameter_names
 from .layout import read_summary
 from ..output.series import BODY_SERIES, TIME_SERIES
-from .benchmarks import COLUMNS as BENCHMARK_COLUMNS
-from .benchmarks import FIGURES as BENCHMARK_FIGURES
-from .benchmarks.sdd import table1_columns, table1_reference
+from .comparisons import COLUMNS as BENCHMARK_COLUMNS
+from .comparisons import FIGURES as BENCHMARK_FIGURES
+from .comparisons.sdd import table1_columns, table1_reference
 from . import uq
 from .figures import body_lines, finish
 

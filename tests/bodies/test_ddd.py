@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from isphcli.output.runfile import read_run_file
-from isphcli.studies.benchmarks.ddd import BOTTOM_GAP, DDD_TIME_UNIT_S, ddd_columns
+from isphcli.studies.comparisons.ddd import BOTTOM_GAP, DDD_TIME_UNIT_S, ddd_columns
 from isphcli.studies.report import CaseData
 from tests.isph_testing import REPO, run_isph
 
@@ -72,7 +72,7 @@ def test_ddd_events_from_series_with_known_events():
 def _uhlmann_case(shift_cm: float = 0.0, mirror: bool = False):
     """Series that follow Uhlmann's digitised curves (configs/dkt_uhlmann.yaml's units: d = 0.25 cm, time unit
     √(d/g)), the trailing disc's fall distance shifted by shift_cm; mirrored about the axis when asked."""
-    from isphcli.studies.reference import UHLMANN2005_DKT, UHLMANN2005_DKT_EVENTS
+    from isphcli.studies.published import UHLMANN2005_DKT, UHLMANN2005_DKT_EVENTS
 
     d_cm = UHLMANN2005_DKT_EVENTS["length_cm"]
     unit_s = math.sqrt(d_cm / UHLMANN2005_DKT_EVENTS["gravity_cm_s2"])
@@ -92,7 +92,7 @@ def _uhlmann_case(shift_cm: float = 0.0, mirror: bool = False):
 
 @pytest.mark.parametrize("mirror", [False, True])
 def test_uhlmann_comparison_of_series_that_follow_his_curves(mirror):
-    from isphcli.studies.benchmarks.ddd import dkt_uhlmann_columns
+    from isphcli.studies.comparisons.ddd import dkt_uhlmann_columns
 
     trailing, leading = (dkt_uhlmann_columns(_uhlmann_case(mirror=mirror), b, None) for b in (0, 1))
     assert trailing["role"] == "trailing" and leading["role"] == "leading"
@@ -109,7 +109,7 @@ def test_uhlmann_comparison_of_series_that_follow_his_curves(mirror):
 
 
 def test_uhlmann_comparison_measures_a_shift_of_the_fall_distance():
-    from isphcli.studies.benchmarks.ddd import dkt_uhlmann_columns
+    from isphcli.studies.comparisons.ddd import dkt_uhlmann_columns
 
     trailing, leading = (dkt_uhlmann_columns(_uhlmann_case(shift_cm=0.05), b, None) for b in (0, 1))
     assert trailing["fall_max_deviation"] == pytest.approx(0.05 / 0.25, abs=1e-9)  # in d

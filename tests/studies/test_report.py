@@ -208,7 +208,7 @@ def test_without_a_sample_time_each_case_is_read_at_its_last_sample():
 
 def test_a_disc_settling_in_creeping_flow_is_compared_with_the_stokes_speed_of_its_box():
     from isphcli.config.loading import load_case
-    from isphcli.stokes_reference import confined_translation_drag
+    from isphcli.creeping_flow import confined_translation_drag
     from isphcli.studies.report import CaseData, ReportInput, build_table
 
     config = load_case(REPO / "configs" / "sdd_creeping.yaml").model_dump(mode="json")
@@ -259,7 +259,7 @@ def test_shear_cases_columns_from_the_channel_and_the_body(tmp_path):
     _, (row,) = build_table(ReportInput([case], [], None, "sdr"))
     assert row["particle_reynolds"] == pytest.approx(5.0) and row["confinement"] == 0.25
     assert row["omega_over_shear"] == pytest.approx(-0.46, rel=1e-6) and row["steady"]
-    # the creeping-flow rate of a single cylinder at D/W = 0.25 (benchmarks/stokes_reference_table.py)
+    # the creeping-flow rate of a single cylinder at D/W = 0.25 (benchmarks/creeping_flow_table.py)
     assert row["stokes_confined"] == pytest.approx(-0.48207921, rel=1e-7)
     assert row["stokes_confined_difference"] == pytest.approx((0.46 - 0.48207921) / 0.48207921, rel=1e-6)
     periodic = {**config, "domain": {"height": 4.0, "width": 8.0, "periodic_x": True}}
@@ -300,8 +300,8 @@ def test_sed_columns_orientation_drift_and_terminal_speed(tmp_path):
 
 
 def test_sed_columns_against_xia_et_al():
-    from isphcli.studies.benchmarks.sed import reference_units
-    from isphcli.studies.reference import XIA2009_SED, XIA2009_SED_EVENTS
+    from isphcli.studies.comparisons.sed import reference_units
+    from isphcli.studies.published import XIA2009_SED, XIA2009_SED_EVENTS
     from isphcli.studies.report import CaseData, ReportInput, build_table
 
     # a descent that follows the digitised path and angle exactly but 0.1 A further right, at 2 % above the
@@ -341,7 +341,7 @@ def test_sed_columns_against_xia_et_al():
 
 
 def test_an_angle_from_broadside_is_taken_mod_180():
-    from isphcli.studies.benchmarks.sed import from_broadside_deg
+    from isphcli.studies.comparisons.sed import from_broadside_deg
 
     assert [from_broadside_deg(a) for a in (0.0, 45.0, 90.0, 170.0, -170.0, 365.0, -95.0)] == \
         pytest.approx([0.0, 45.0, 90.0, 10.0, 10.0, 5.0, 85.0])

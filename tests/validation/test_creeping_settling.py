@@ -1,14 +1,14 @@
 """A disc settling in creeping flow on the axis of a closed box settles at the exact Stokes speed of that box, to a
 first-order error in the particle spacing (configs/sdd_creeping.yaml; the reference is
-isphcli/stokes_reference.py::confined_translation_drag, checked against Faxén's series in
-tests/test_stokes_reference.py; docs/results.md, SDD in creeping flow)."""
+isphcli/creeping_flow.py::confined_translation_drag, checked against Faxén's series in
+tests/test_creeping_flow.py; docs/results.md, SDD in creeping flow)."""
 
 import math
 
 import pytest
 
-from isphcli.stokes_reference import confined_translation_drag
-from isphcli.studies.benchmarks.settling import stokes_settling_speed
+from isphcli.creeping_flow import confined_translation_drag
+from isphcli.studies.comparisons.settling import stokes_settling_speed
 from tests.validation.runner import load, observed_order, run
 
 # a box 8 × 16 (its ends one width from the disc add 1.6e-6 of the drag), to t = 2

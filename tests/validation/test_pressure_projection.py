@@ -1,12 +1,12 @@
 """The incremental pressure projection (numerics.pressure_projection = incremental) against what no one here wrote:
 the channel flows' series solutions, the hydrostatic pressure, and the creeping-flow rotation rate of a confined
-disc (isphcli/stokes_reference.py), where the paper's total-pressure projection leaves an error that grows with
+disc (isphcli/creeping_flow.py), where the paper's total-pressure projection leaves an error that grows with
 the time step."""
 
 import numpy as np
 import pytest
 
-from isphcli.stokes_reference import confined_rotation_rate
+from isphcli.creeping_flow import confined_rotation_rate
 from .runner import STARTUP_STEP, run, startup_errors
 
 INCREMENTAL = {"numerics__pressure_projection": "incremental", "numerics__viscous": "implicit"}

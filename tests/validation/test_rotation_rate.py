@@ -1,12 +1,12 @@
 """A free disc on the centreline of plane Couette flow turns at the creeping-flow rate of its channel
 (configs/sdr.yaml at Re_p = γ̇D²/ν = 0.1, D/W = 1/4, period 2W; the exact rate is
-isphcli/stokes_reference.py::confined_rotation_rate; docs/results.md, SDR), in both viscous forms that leave a
+isphcli/creeping_flow.py::confined_rotation_rate; docs/results.md, SDR), in both viscous forms that leave a
 rigid motion alone."""
 
 import numpy as np
 import pytest
 
-from isphcli.stokes_reference import confined_rotation_rate
+from isphcli.creeping_flow import confined_rotation_rate
 from tests.validation.runner import run
 
 CREEPING = dict(physics__reynolds=0.2, time__end=6.0, time__interval=0.1, output__particle_frames=False)

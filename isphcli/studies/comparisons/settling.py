@@ -2,7 +2,7 @@
 against the exact Stokes speed of the same box.
 
 The reference is the drag F = λ μ U of a cylinder translating along the centreline of a closed rectangular box,
-midway between its ends (``stokes_reference.confined_translation_drag``), so a disc of area A and density ratio
+midway between its ends (``creeping_flow.confined_translation_drag``), so a disc of area A and density ratio
 λ_ρ settles at U_S = (λ_ρ − 1) ρ_f g A / (λ μ_f) once its acceleration has died away. Lengths and times are in the
 config's units (ρ_f = 1, μ_f = 1/Re). The reference needs the disc centred in a box with walls all round; for any
 other set-up the columns are NaN. The run's particle Reynolds number U D/ν should be ≪ 1 (it is reported).
@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 
 from ...config.overrides import dotted_value
-from ...stokes_reference import confined_translation_drag
+from ...creeping_flow import confined_translation_drag
 from ..figures import finish
 from .sampling import sample_at
 

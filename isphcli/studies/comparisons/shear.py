@@ -13,9 +13,9 @@ import math
 import numpy as np
 
 from ...config.overrides import dotted_value
-from ...stokes_reference import confined_rotation_rate
+from ...creeping_flow import confined_rotation_rate
 from ..figures import body_lines, finish
-from ..reference import FHJ1994_MIGRATION
+from ..published import FHJ1994_MIGRATION
 from .sampling import sample_at
 
 STEADY_WINDOW = 10.0  # time units over which a "steady" rotation rate may change by at most STEADY_CHANGE
@@ -39,7 +39,7 @@ def _diameter(config: dict, b: int) -> float:
 
 def _stokes_rotation(confinement: float, config: dict) -> float:
     """The creeping-flow ω/γ̇ of the same confinement and, for a periodic channel, the same period
-    (``stokes_reference.confined_rotation_rate``); NaN outside the range it is verified on."""
+    (``creeping_flow.confined_rotation_rate``); NaN outside the range it is verified on."""
     if not 0.0 < confinement <= 0.6:
         return math.nan
     height = float(dotted_value(config, "domain.height"))

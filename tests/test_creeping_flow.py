@@ -1,4 +1,4 @@
-"""The creeping-flow references (isphcli/stokes_reference.py): for SDR its exact unbounded limit, convergence,
+"""The creeping-flow references (isphcli/creeping_flow.py): for SDR its exact unbounded limit, convergence,
 boundary residual, the small-confinement law, and the torque identity it rests on; for a settling disc the drag of
 a cylinder translating in a closed box against Faxén's series. ``pytest -s`` prints the tables.
 """
@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from isphcli import stokes_reference as sr
+from isphcli import creeping_flow as sr
 
 CONFINEMENTS = (0.05, 0.1, 0.125, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6)
 
@@ -155,7 +155,7 @@ def test_end_walls_one_width_away_barely_add_drag():
 
 
 def test_the_reference_imports_neither_numba_nor_the_solver():
-    code = ("import sys, isphcli.stokes_reference; "
+    code = ("import sys, isphcli.creeping_flow; "
             "loaded = [m for m in sys.modules if m.split('.')[0] == 'numba' or m.startswith(('isphcli.sph', "
             "'isphcli.step', 'isphcli.simulation', 'isphcli.studies'))]; print(loaded); assert not loaded")
     subprocess.run([sys.executable, "-c", code], check=True, cwd=Path(sr.__file__).resolve().parents[1])

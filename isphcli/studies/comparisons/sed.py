@@ -15,7 +15,7 @@ import numpy as np
 
 from ...config.overrides import dotted_value
 from ..figures import body_lines, finish
-from ..reference import XIA2009_SED, XIA2009_SED_EVENTS
+from ..published import XIA2009_SED, XIA2009_SED_EVENTS
 
 TERMINAL_WINDOW = 0.2  # the terminal speed is the mean −v over this last fraction of the samples' time span
 XIA_LABEL = "Xia et al. 2009 (45° release, digitised)"

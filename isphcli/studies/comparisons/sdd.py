@@ -1,12 +1,12 @@
 """Single disc descent against Table 1 of the paper: its report columns and the reference points its figures
-mark (the published values themselves: ``studies/reference.py``)."""
+mark (the published values themselves: ``studies/published.py``)."""
 
 from __future__ import annotations
 
 import math
 
 from ...config.overrides import dotted_value
-from ..reference import Table1Row, table1_row
+from ..published import Table1Row, table1_row
 
 
 def table1_reference(case) -> Table1Row | None:

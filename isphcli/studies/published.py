@@ -168,10 +168,10 @@ XIA2009_SED_EVENTS = {
 }
 
 # the published references a report knows: Table 1 and the FHJ curve here, each benchmark's columns in
-# studies/benchmarks/
-REFERENCES = {"table1": TABLE1, "sdr": "studies/benchmarks/shear.py", "sdm": FHJ1994_MIGRATION,
-              "ddd": "studies/benchmarks/ddd.py", "sed": "studies/benchmarks/sed.py",
-              "dkt_uhlmann": UHLMANN2005_DKT, "creeping_settling": "studies/benchmarks/settling.py"}
+# studies/comparisons/
+REFERENCES = {"table1": TABLE1, "sdr": "studies/comparisons/shear.py", "sdm": FHJ1994_MIGRATION,
+              "ddd": "studies/comparisons/ddd.py", "sed": "studies/comparisons/sed.py",
+              "dkt_uhlmann": UHLMANN2005_DKT, "creeping_settling": "studies/comparisons/settling.py"}
 
 
 def table1_row(scheme: str, viscosity_ratio: float) -> Table1Row | None:

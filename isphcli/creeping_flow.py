@@ -45,7 +45,7 @@ quarter x > 0, y > 0 comes with its three mirror images, the force (f_x, f_y) at
 16 times smaller and its least-squares solution the same. The images also make the total force of the sources
 vanish, so the logarithmic far fields of the Stokeslets cancel.
 
-Accuracy (default resolution; tests/test_stokes_reference.py, benchmarks/stokes_reference_table.py)
+Accuracy (default resolution; tests/test_creeping_flow.py, benchmarks/creeping_flow_table.py)
 -------------------------------------------------------------------------------------------------
 * Unbounded: ω/γ̇ = −1/2 to round-off, and the torque on a cylinder turning at ω is −4πμa²(ω + γ̇/2) to round-off.
 * 0.05 ≤ D/W ≤ 0.6: ω/γ̇ changes by < 1e-12 (relative) when the sources on the cylinder and on the walls are
@@ -298,7 +298,7 @@ def confined_translation_drag(diameter_over_width: float, *, box_half_length: fl
     is the total force of the cylinder's sources, Σ f_x: the force the cylinder exerts on the fluid. The disturbance
     decays along the box as exp(−4.21 |x|/W), so at the default half-length 2 W the ends change the drag by less
     than 1e-4 against an unbounded channel, whose drag is Faxén's series (:func:`faxen_translation_drag`;
-    tests/test_stokes_reference.py).
+    tests/test_creeping_flow.py).
     """
     if cylinder_sources % 4 or cylinder_sources < 4:
         raise ValueError(f"cylinder_sources must be a positive multiple of 4, got {cylinder_sources}")

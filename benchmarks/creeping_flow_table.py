@@ -1,7 +1,7 @@
-"""Creeping-flow rotation rate of a free cylinder at the centreline of plane Couette flow (isphcli/stokes_reference.py)
+"""Creeping-flow rotation rate of a free cylinder at the centreline of plane Couette flow (isphcli/creeping_flow.py)
 against the confinement D/W, with its convergence check, as a markdown table.
 
-    python benchmarks/stokes_reference_table.py [--period L/W]
+    python benchmarks/creeping_flow_table.py [--period L/W]
 
 Columns: ω/γ̇ at the default resolution and with the sources on the cylinder and on the walls doubled, their
 relative difference, the change when the walls are lengthened by half, the largest boundary-velocity residual
@@ -19,7 +19,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from isphcli import stokes_reference as sr  # noqa: E402
+from isphcli import creeping_flow as sr  # noqa: E402
 
 CONFINEMENTS = (0.05, 0.1, 0.125, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6)
 

@@ -1,6 +1,6 @@
 """The config reference (``docs/config.md``), generated from the models so that it cannot drift from them.
 
-    python -m isphcli.config.reference > docs/config.md
+    python -m isphcli.config.docs_page > docs/config.md
 
 A test compares the committed file with this output.
 """
@@ -107,7 +107,7 @@ def generate() -> str:
     out = [
         "# Config reference",
         "",
-        "Generated from the models in `isphcli/config/models.py` by `python -m isphcli.config.reference > "
+        "Generated from the models in `isphcli/config/models.py` by `python -m isphcli.config.docs_page > "
         "docs/config.md`; a test checks that this file is up to date. Do not edit it by hand.",
         "",
         "All physical inputs are dimensionless (lengths in the reference length L, the body diameter; velocities",

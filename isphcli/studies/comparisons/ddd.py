@@ -32,7 +32,7 @@ import numpy as np
 
 from ...config.overrides import dotted_value
 from ..figures import body_lines, finish
-from ..reference import KOBLITZ2017_DKT_LEADING, UHLMANN2005_DKT, UHLMANN2005_DKT_EVENTS
+from ..published import KOBLITZ2017_DKT_LEADING, UHLMANN2005_DKT, UHLMANN2005_DKT_EVENTS
 
 BOTTOM_GAP = 0.1  # surface gap to the bottom wall, in D, at which a disc "reaches the bottom"
 DDD_LENGTH_CM, GRAVITY_CM_S2 = 0.2, 981.0  # Glowinski's set-up: D = 0.2 cm, g = 981 cm/s²

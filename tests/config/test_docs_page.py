@@ -5,13 +5,13 @@ from __future__ import annotations
 from tests.isph_testing import REPO
 from isphcli.config.schema import all_keys
 from isphcli.config.models import CaseConfig
-from isphcli.config.reference import generate
+from isphcli.config.docs_page import generate
 
 
 def test_docs_config_md_is_up_to_date():
     committed = (REPO / "docs" / "config.md").read_text(encoding="utf-8")
     assert committed == generate(), (
-        "docs/config.md is out of date: run `python -m isphcli.config.reference > docs/config.md`")
+        "docs/config.md is out of date: run `python -m isphcli.config.docs_page > docs/config.md`")
 
 
 def test_every_key_is_documented_with_its_unit():
