@@ -160,8 +160,7 @@ class StepSettings:
                             else 2.0 * contact.particle_stiffness),
             lubrication_cutoff=contact.lubrication_cutoff or num.dx,
             lubrication_min_gap=contact.lubrication_min_gap or 0.01 * num.dx,
-            no_overlap_gap=((contact.no_overlap_gap or 0.01 * num.dx)
-                            if contact.no_overlap and contact.model is not ContactModel.none else 0.0),
+            no_overlap_gap=(contact.no_overlap_gap or 0.01 * num.dx) if contact.no_overlap else 0.0,
             beta_max=num.wall_extrapolation_limit, max_speed=num.max_speed,
             by_moment=num.laplacian_normalisation is LaplacianNormalisation.second_moment)
 
@@ -254,6 +253,9 @@ class StepSolver:
         self.contact_wall_axis = np.array([w[0] for w in self.walls], np.int64)
         self.contact_wall_position = np.array([w[1] for w in self.walls], np.float64)
         self.pair_gaps, self.pair_geom, self.wall_gaps, self.wall_geom = contact.empty_geometry(
+            b.count, len(self.walls))
+        # the gaps after a step, for the no-overlap check alone
+        self.end_pair_gaps, self.end_pair_geom, self.end_wall_gaps, self.end_wall_geom = contact.empty_geometry(
             b.count, len(self.walls))
         self.body_phi = np.zeros(b.count)
         self.contact_fx = np.zeros(b.count)
@@ -559,6 +561,8 @@ class StepSolver:
                                        self.all_bodies, u, v)
         T.start("checks")
         self._check(dt)
+        if self.s.no_overlap_gap > 0.0 and B.count:
+            self.check_no_overlap()
         T.stop()
 
     def _divergence_to_remove(self, dt):
@@ -722,6 +726,30 @@ class StepSolver:
                                   self.pair_gaps, self.pair_geom, self.wall_gaps, self.wall_geom,
                                   self.s.no_overlap_gap, dt, self.contact_fx, self.contact_fy, self.contact_torque,
                                   KEEP_APART_SWEEPS)
+
+    def check_no_overlap(self) -> None:
+        """Bodies never interpenetrate while ``contact.no_overlap`` holds: a body that overlaps another or a wall
+        after the step (a held body driven into one, or an approach the constraint could not stop) ends the run,
+        naming the bodies and the overlap. The gaps are computed afresh and left out of the gap diagnostics."""
+        B = self.bodies
+        np.add(B.angle, B.theta, out=self.body_phi)
+        gaps, walls = self.end_pair_gaps, self.end_wall_gaps
+        contact.contact_geometry(B.ref_x, B.ref_y, B.radius, B.semi_minor, self.body_phi, self.box,
+                                 self.contact_wall_axis, self.contact_wall_position, gaps, self.end_pair_geom,
+                                 walls, self.end_wall_geom)
+        touching = -1e-6 * self.s.dx  # surfaces that touch to round-off do not overlap
+        if gaps.size and gaps.min() < touching:
+            k = int(np.argmin(gaps))
+            i, j = [(i, j) for i in range(B.count) for j in range(i + 1, B.count)][k]  # the order of the gaps
+            raise SimulationUnstable(
+                f"bodies {B.names[i]} and {B.names[j]} overlap by {-gaps[k]:.4g} (contact.no_overlap keeps "
+                f"{self.s.no_overlap_gap:.4g} between surfaces; a held body cannot be stopped)")
+        if walls.size and walls.min() < touching:
+            b, w = np.unravel_index(int(np.argmin(walls)), walls.shape)
+            axis, position = self.walls[w]
+            raise SimulationUnstable(
+                f"body {B.names[b]} overlaps the wall {'xy'[axis]} = {position:g} by {-walls[b, w]:.4g} "
+                f"(contact.no_overlap keeps {self.s.no_overlap_gap:.4g}; a held body cannot be stopped)")
 
     def _check(self, dt):
         P = self.p

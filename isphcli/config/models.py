@@ -230,9 +230,11 @@ class Contact(_Strict):
         None, "gap below which the lubrication force stops growing (a roughness); default 0.01 Δx", "L", gt=0,
     )
     no_overlap: bool = _field(
-        True, "keep surfaces at least `no_overlap_gap` apart (models 'repulsion' and 'lubrication'): where the "
-        "force alone would let them come closer in the next position update, an inelastic impulse along their "
-        "normal stops the approach (docs/method.md, Near contact); false: the force alone, as the paper",
+        True, "keep surfaces at least `no_overlap_gap` apart, with every contact model ('none' included): where "
+        "the fluid and the contact force would let them come closer in the next position update, an inelastic "
+        "impulse along their normal stops the approach (docs/method.md, Near contact); a body that still overlaps "
+        "another or a wall after a step (a held body driven into it) fails the run, naming them; false: bodies "
+        "may interpenetrate, as in the paper",
     )
     no_overlap_gap: float | None = _field(
         None, "smallest surface gap that `no_overlap` keeps between two bodies and between a body and a wall; "

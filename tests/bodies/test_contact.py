@@ -223,7 +223,7 @@ def test_body_force_limit_uses_the_acceleration_that_acts():
     assert _step_acceleration(chan, *chan.physics.gravity, True) == pytest.approx(math.hypot(*chan.physics.gravity))
 
 
-@pytest.mark.parametrize("model", ["repulsion", "lubrication"])
+@pytest.mark.parametrize("model", ["repulsion", "lubrication", "none"])
 def test_a_disc_settling_onto_the_bottom_never_overlaps_it(model):
     # the wall's repulsion at zero gap, 2 × 1.0, is ten times the disc's buoyant weight 0.25 π/4 (with 0.1, less
     # than the weight, the disc was measured to sink 0.05 D into the wall)
@@ -263,3 +263,21 @@ def test_a_soft_wall_repulsion_lets_a_disc_sink_unless_no_overlap_holds_it(no_ov
         assert gap[-1] < 0.01  # it came down onto the floor and rests there
     else:
         assert gap.min() < -0.01
+
+
+def test_bodies_driven_into_each_other_fail_the_run_naming_both():
+    """No overlap with every contact model ('none' here): two held discs prescribed to move into each other cannot
+    be stopped; the run ends failed with both names and the overlap, and keeps what it had."""
+    discs = [dict(name="driven", diameter=1.0, center=[2.4, 3.0], motion="fixed", velocity=[0.5, 0.0]),
+             dict(name="other", diameter=1.0, center=[3.65, 3.0], motion="fixed", velocity=[-0.5, 0.0])]
+    cfg = load("sdd", numerics__resolution=8, numerics__viscous="implicit", output__particle_frames=False,
+               domain__width=6.0, domain__height=6.0, bodies=discs, physics__gravity=[0.0, 0.0], time__end=1.0,
+               time__interval=0.05)
+    assert cfg.contact.model.value == "none"
+    rec = run_simulation(cfg)
+    print(rec.status)
+    assert rec.status.startswith("failed: bodies driven and other overlap by")
+    t_contact = 0.25 / 1.0  # the gap closes at the relative speed 1, and the step after it overlaps
+    step = float(np.asarray(rec.dt)[-1])
+    assert t_contact <= float(rec.status.split("(t = ")[1].split(",")[0]) + step < t_contact + 2.5 * step
+    assert len(rec.time) > 4  # what it had is kept

@@ -17,7 +17,7 @@ WORK_ARRAYS = {
     "rho_star", "psi_star", "kappa", "visc_x", "visc_y", "div", "rhs", "gpx", "gpy", "shift_x", "shift_y", "gx_eff",
     "gy_eff", "rhs_u", "rhs_v", "body_fx", "body_fy", "body_torque", "new_u", "new_v", "new_omega", "pair_gaps",
     "pair_geom", "wall_gaps", "wall_geom", "body_phi", "contact_fx", "contact_fy", "contact_torque", "mat_data",
-    "p_increment", "div_rhs", "band_omega",
+    "p_increment", "div_rhs", "band_omega", "end_pair_gaps", "end_pair_geom", "end_wall_gaps", "end_wall_geom",
 }
 
 
