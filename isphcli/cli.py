@@ -520,24 +520,59 @@ def report(
 @app.command()
 def export(
     run_file: str = typer.Argument(..., metavar="RUN.nc", help="run file with particle frames"),
-    vtk: str = typer.Option(..., "--vtk", metavar="DIR", help="directory for the .vtu files and the .pvd index"),
+    vtk: Optional[str] = typer.Option(None, "--vtk", metavar="DIR",
+                                      help="directory for the .vtu files and the .pvd index"),
+    grid: Optional[str] = typer.Option(None, "--grid", metavar="OUT.nc",
+                                       help="NetCDF file of u, v, p, speed and vorticity on a regular grid "
+                                            "(docs/render.md, Fields on a grid)"),
+    spacing: Optional[float] = typer.Option(None, "--spacing", metavar="DX",
+                                            help="grid spacing in L (default: the particle spacing Δx)"),
+    times: Optional[str] = typer.Option(None, "--times", "-t", metavar="T1,T2,...",
+                                        help="frame times for --grid (nearest stored frame), or 'all' (default)"),
 ) -> None:
-    """Particle snapshots of a run file as VTK (.vtu per frame, .pvd collection for ParaView)."""
+    """Particle snapshots of a run file as VTK (.vtu per frame, .pvd collection for ParaView), and the fields
+    interpolated onto a regular grid as NetCDF (for xarray)."""
+    from .output.grid import GridError, export_grid
+    from .output.render import RenderError, parse_times
     from .output.runfile import RunFileError
     from .output.vtk import ExportError, export_vtk
 
     try:
-        if Path(vtk).exists() and not Path(vtk).is_dir():
+        if vtk is None and grid is None:
+            raise ConfigError(run_file, "isph export", "nothing to write; give --vtk DIR, --grid OUT.nc, or both")
+        if grid is None and (spacing is not None or times is not None):
+            raise ConfigError(run_file, "--spacing" if spacing is not None else "--times", "applies to --grid only; "
+                              "give --grid OUT.nc")
+        if vtk is not None and Path(vtk).exists() and not Path(vtk).is_dir():
             raise ConfigError(f"--vtk {vtk}", "", "is a file; give a directory")
-        try:
-            pvd, files = export_vtk(run_file, vtk)
-        except (RunFileError, ExportError) as exc:
-            raise _fail(exc) from None
-        except OSError as exc:
-            raise ConfigError(f"--vtk {vtk}", "", f"cannot be written: {exc.strerror or exc}") from None
+        chosen = None
+        if grid is not None:
+            if Path(grid).is_dir():
+                raise ConfigError(f"--grid {grid}", "", "is a directory; give a file name such as fields.nc")
+            if not Path(grid).resolve().parent.is_dir():
+                raise ConfigError(f"--grid {grid}", "", f"the directory {Path(grid).parent} does not exist")
+            try:
+                chosen = parse_times(times, Path(run_file))
+            except RenderError as exc:
+                raise _fail(exc) from None
+        if vtk is not None:
+            try:
+                pvd, files = export_vtk(run_file, vtk)
+            except (RunFileError, ExportError) as exc:
+                raise _fail(exc) from None
+            except OSError as exc:
+                raise ConfigError(f"--vtk {vtk}", "", f"cannot be written: {exc.strerror or exc}") from None
+            print(f"isph export: {len(files)} frame(s) -> {pvd}", file=sys.stderr)
+        if grid is not None:
+            try:
+                path, count = export_grid(run_file, grid, spacing=spacing, times=chosen)
+            except (RunFileError, GridError) as exc:
+                raise _fail(exc) from None
+            except OSError as exc:
+                raise ConfigError(f"--grid {grid}", "", f"cannot be written: {exc.strerror or exc}") from None
+            print(f"isph export: {count} frame(s) on a grid -> {path}", file=sys.stderr)
     except ConfigError as exc:
         raise _fail(exc) from None
-    print(f"isph export: {len(files)} frame(s) -> {pvd}", file=sys.stderr)
 
 
 @app.command()
@@ -557,6 +592,11 @@ def render(
     fps: float = typer.Option(4.0, "--fps", metavar="N", help="frames per second of the animation"),
     range_: Optional[str] = typer.Option(None, "--range", metavar="LO,HI",
                                          help="colour-bar limits (default: from the frames drawn)"),
+    relative: Optional[str] = typer.Option(None, "--relative", metavar="FLOW",
+                                           help="draw the field less the undisturbed flow's: initial (the first "
+                                                "frame's), shear (plane Couette) or channel (steady channel flow)"),
+    streamlines: bool = typer.Option(False, "--streamlines", help="draw the velocity's streamlines on top "
+                                                                  "(of u − u₀ with --relative)"),
 ) -> None:
     """Pictures of a run file's particle frames: a PNG per chosen frame, and an animation."""
     from .output import render as rnd
@@ -573,11 +613,12 @@ def render(
         only_animation = animate is not None and times is None and out is None
         if chosen is None and animate is not None:
             chosen = "all"
-        out_dir = None if only_animation else (Path(out) if out else rnd.default_out_dir(run_file, field))
+        out_dir = None if only_animation else (Path(out) if out else rnd.default_out_dir(run_file, field, relative))
         context, progress = rnd.progress_reporter(rnd.stderr_is_terminal())
         with context:
             result = rnd.render(run_file, field_name=field, times=chosen, out_dir=out_dir, animate=animate, dpi=dpi,
-                                fps=fps, limits=limits, pictures=not only_animation, progress=progress)
+                                fps=fps, limits=limits, pictures=not only_animation, progress=progress,
+                                relative=relative, streamlines=streamlines)
     except rnd.RenderError as exc:
         raise _fail(exc) from None
     if result.pictures:

@@ -27,6 +27,17 @@ from typing import Callable, Sequence
 import numpy as np
 
 FIELDS = ("vorticity", "speed", "pressure", "dynamic_pressure", "phase")
+# --relative: the undisturbed flow subtracted (docs/render.md, Relative to the undisturbed flow)
+RELATIVE = ("initial", "shear", "channel")
+RELATIVE_STYLE = {
+    "vorticity": "vorticity ω − ω₀ [U/L]",
+    "speed": "disturbance speed |u − u₀| [U]",
+    "pressure": "pressure p − p₀ [ρ_f U²]",
+    "dynamic_pressure": "dynamic pressure, minus the undisturbed one [ρ_f U²]",
+}
+RELATIVE_TITLE = {"initial": "relative to the initial frame's flow", "shear": "relative to plane Couette shear",
+                  "channel": "relative to the steady channel flow"}
+STREAMLINE_POINTS = 160  # streamline grid: cells of side max(Δx, longest side / STREAMLINE_POINTS)
 # field -> (colour-bar label, colour map)
 FIELD_STYLE = {
     "vorticity": ("vorticity ω [U/L]", "RdBu_r"),
@@ -76,6 +87,7 @@ class RunView:
     body_y: np.ndarray
     body_theta: np.ndarray
     _setup: object = field(default=None, repr=False)
+    _initial: object = field(default=None, repr=False)
 
     def frame(self, k: int) -> Frame:
         ds = self.ds
@@ -190,12 +202,41 @@ def choose_frames(frame_times: np.ndarray, times, path: Path, count: int = DEFAU
 # ------------------------------------------------------------------------------------------- fields
 
 
-def vorticity(x, y, u, v, phase, config, box) -> np.ndarray:
-    """ω = ∂v/∂x − ∂u/∂y at every particle with the corrected gradient of Eq. (13), as the step computes it.
+@dataclass
+class ParticleOperators:
+    """The corrected gradient's ingredients over one frame's positions, as the step computes them: the neighbour
+    list (reach 3h), volumes V = 1/ψ (Eq. 6, self term included) and a⁻¹ (Eq. 17). Shared by the vorticity and
+    by the interpolation onto other points (``output/grid.py``)."""
 
-    Number density ψ (Eq. 6, self term included), V = 1/ψ and a⁻¹ (Eq. 17) at the given positions;
-    near-singular a falls back to the uncorrected operator, as in the solver.
-    """
+    x: np.ndarray
+    y: np.ndarray
+    box: object  # sph.neighbors.Box
+    h: float
+    neighbours: object  # sph.neighbors.NeighborList
+    volume: np.ndarray
+    a_inv: np.ndarray
+
+    def gradient(self, f) -> tuple[np.ndarray, np.ndarray]:
+        """∇f at every particle by Eq. (13)."""
+        from ..sph import operators as op
+
+        n = self.x.shape[0]
+        fx, fy = np.zeros(n), np.zeros(n)
+        nl = self.neighbours
+        op.gradient(self.x, self.y, self.box.as_tuple(), nl.start, nl.index, self.h, self.volume, self.a_inv,
+                    np.ascontiguousarray(f, np.float64), fx, fy)
+        return fx, fy
+
+    def vorticity(self, u, v) -> np.ndarray:
+        """ω = ∂v/∂x − ∂u/∂y."""
+        _, dudy = self.gradient(u)
+        dvdx, _ = self.gradient(v)
+        return dvdx - dudy
+
+
+def particle_operators(x, y, phase, config, box) -> ParticleOperators:
+    """``ParticleOperators`` at the positions x, y: number density ψ (Eq. 6, self term included), V = 1/ψ and
+    a⁻¹ (Eq. 17); near-singular a falls back to the uncorrected operator, as in the solver."""
     from ..config.models import LaplacianNormalisation
     from ..sph import operators as op
     from ..sph.kernels import QUINTIC_SUPPORT
@@ -203,8 +244,6 @@ def vorticity(x, y, u, v, phase, config, box) -> np.ndarray:
 
     x = np.ascontiguousarray(x, np.float64)
     y = np.ascontiguousarray(y, np.float64)
-    u = np.ascontiguousarray(u, np.float64)
-    v = np.ascontiguousarray(v, np.float64)
     n = x.shape[0]
     h = config.numerics.h
     nl = NeighborList(n, box, QUINTIC_SUPPORT * h, 0.0)
@@ -217,10 +256,13 @@ def vorticity(x, y, u, v, phase, config, box) -> np.ndarray:
     a_inv, a_trace, singular = np.zeros((n, 3)), np.zeros(n), np.zeros(n, np.bool_)
     by_moment = config.numerics.laplacian_normalisation is LaplacianNormalisation.second_moment
     op.correction_tensor(x, y, b, nl.start, nl.index, h, volume, by_moment, a_inv, a_trace, singular)
-    dudx, dudy, dvdx, dvdy = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
-    op.gradient(x, y, b, nl.start, nl.index, h, volume, a_inv, u, dudx, dudy)
-    op.gradient(x, y, b, nl.start, nl.index, h, volume, a_inv, v, dvdx, dvdy)
-    return dvdx - dudy
+    return ParticleOperators(x, y, box, h, nl, volume, a_inv)
+
+
+def vorticity(x, y, u, v, phase, config, box) -> np.ndarray:
+    """ω = ∂v/∂x − ∂u/∂y at every particle with the corrected gradient of Eq. (13), as the step computes it
+    (``particle_operators``)."""
+    return particle_operators(x, y, phase, config, box).vorticity(u, v)
 
 
 def hydrostatic_pressure(config, x, y) -> np.ndarray:
@@ -236,7 +278,70 @@ def hydrostatic_pressure(config, x, y) -> np.ndarray:
     return out
 
 
-def field_values(view: RunView, frame: Frame, name: str) -> np.ndarray:
+def check_relative(view: RunView, name: str, relative: str | None) -> None:
+    """``RenderError`` unless ``relative`` (None, or one of ``RELATIVE``) can be drawn for field ``name``."""
+    if relative is None:
+        return
+    where = f"{view.path}: --relative {relative}"
+    if relative not in RELATIVE:
+        raise RenderError(f"{view.path}: --relative: {relative!r} is not an undisturbed flow; allowed values: "
+                          f"{', '.join(RELATIVE)}")
+    if name == "phase":
+        raise RenderError(f"{where}: --field phase has no undisturbed value; allowed with --relative: "
+                          f"{', '.join(f for f in FIELDS if f != 'phase')}")
+    if relative == "initial":
+        return
+    ph, dom = view.config.physics, view.config.domain
+    slide = ph.wall_velocity_top != ph.wall_velocity_bottom
+    if dom.periodic_y or not dom.periodic_x:
+        raise RenderError(f"{where}: the domain is not a channel (walls at y = 0 and y = height, periodic along x), "
+                          "so it has no plane shear or channel flow; allowed here: initial")
+    if relative == "shear" and not slide:
+        raise RenderError(f"{where}: the walls do not slide (wall_velocity_bottom = wall_velocity_top = "
+                          f"{ph.wall_velocity_top:g}): there is no plane Couette flow; allowed here: initial"
+                          + (", channel" if ph.gravity[0] != 0.0 else ""))
+    if relative == "channel" and not (slide or ph.gravity[0] != 0.0):
+        raise RenderError(f"{where}: neither sliding walls nor a body force along x: the channel flow is rest; "
+                          "allowed here: initial")
+
+
+def undisturbed(view: RunView, relative: str, x, y) -> dict[str, np.ndarray]:
+    """u, v, p and vorticity of the undisturbed flow ``relative`` at the points x, y.
+
+    ``initial``: the run's first stored frame, interpolated to the points (``grid.frame_fields_at``,
+    first-order corrected). ``shear``: plane Couette flow from the wall speeds, u₀ = u_b + (u_t − u_b) y/H.
+    ``channel``: the steady channel flow under the walls and the body force f along x,
+    u₀ = u_b + (u_t − u_b) y/H + ½ Re f y (H − y). For both, v₀ = 0, ω₀ = −du₀/dy and p₀ the hydrostatic
+    pressure ρ_f g·(r − r_top) along the walled axis (the undisturbed pressure up to a constant)."""
+    x, y = np.asarray(x, np.float64), np.asarray(y, np.float64)
+    if relative == "initial":
+        from .grid import frame_fields_at
+
+        if view._initial is None:
+            first = view.frame(0)
+            view._initial = (first, particle_operators(first.x, first.y, view.phase, view.config, view.setup.box))
+        first, ops = view._initial
+        got = frame_fields_at(view, first, x, y, operators=ops)
+        return {k: got[k].reshape(x.shape) for k in ("u", "v", "p", "vorticity")}
+    cfg = view.config
+    ub, ut, height = cfg.physics.wall_velocity_bottom, cfg.physics.wall_velocity_top, cfg.domain.height
+    f = cfg.physics.gravity[0] if relative == "channel" else 0.0
+    re = cfg.physics.reynolds
+    u0 = ub + (ut - ub) * y / height + 0.5 * re * f * y * (height - y)
+    dudy = (ut - ub) / height + 0.5 * re * f * (height - 2.0 * y)
+    return {"u": u0, "v": np.zeros_like(y), "p": hydrostatic_pressure(cfg, x, y), "vorticity": -dudy}
+
+
+def field_values(view: RunView, frame: Frame, name: str, relative: str | None = None) -> np.ndarray:
+    if relative is not None:
+        base = undisturbed(view, relative, frame.x, frame.y)
+        if name == "vorticity":
+            return field_values(view, frame, name) - base["vorticity"]
+        if name == "speed":
+            return np.hypot(frame.u - base["u"], frame.v - base["v"])
+        if name in ("pressure", "dynamic_pressure"):
+            return frame.p - base["p"]  # the hydrostatic parts of p and p₀ cancel in the difference
+        raise RenderError(f"{view.path}: --relative: the field {name!r} has no undisturbed value")
     if name == "vorticity":
         return vorticity(frame.x, frame.y, frame.u, frame.v, view.phase, view.config, view.setup.box)
     if name == "speed":
@@ -298,14 +403,15 @@ class FieldCache:
     """A field's values by frame, computed once and kept while they fit in ``budget`` values (recomputed
     from the run file beyond it, so that memory stays bounded for long renders of large runs)."""
 
-    def __init__(self, view: RunView, name: str, budget: int = 25_000_000):
-        self.view, self.name, self.budget = view, name, budget
+    def __init__(self, view: RunView, name: str, budget: int = 25_000_000, relative: str | None = None):
+        self.view, self.name, self.budget, self.relative = view, name, budget, relative
         self.kept: dict[int, np.ndarray] = {}
 
     def get(self, k: int, frame: Frame | None = None) -> np.ndarray:
         if k in self.kept:
             return self.kept[k]
-        values = field_values(self.view, frame if frame is not None else self.view.frame(k), self.name)
+        values = field_values(self.view, frame if frame is not None else self.view.frame(k), self.name,
+                              self.relative)
         if (len(self.kept) + 1) * values.size <= self.budget:
             self.kept[k] = values
         return values
@@ -415,7 +521,8 @@ def layout(extent, dpi: int, longest_in: float = 6.5) -> Layout:
 class FramePainter:
     """One figure, redrawn for each frame (PNG files and animations share it)."""
 
-    def __init__(self, view: RunView, name: str, limits: tuple[float, float], dpi: int):
+    def __init__(self, view: RunView, name: str, limits: tuple[float, float], dpi: int, relative: str | None = None,
+                 streamlines: bool = False):
         import matplotlib
 
         matplotlib.use("Agg")
@@ -423,7 +530,8 @@ class FramePainter:
         import matplotlib.pyplot as plt
         from matplotlib.patches import Ellipse
 
-        self.view, self.name, self.dpi = view, name, dpi
+        self.view, self.name, self.dpi, self.relative = view, name, dpi, relative
+        self.streamlines, self.stream_artists = streamlines, []
         cfg = view.config
         self.extent = picture_extent(cfg)
         self.layout = lay = layout(self.extent, dpi)
@@ -431,6 +539,8 @@ class FramePainter:
         self.ax = self.fig.add_axes(lay.axes)
         self.cax = self.fig.add_axes(lay.colourbar)
         label, cmap_name = FIELD_STYLE[name]
+        if relative is not None:
+            label = RELATIVE_STYLE[name]
         if name == "phase":
             self.cmap = mcolors.ListedColormap(PHASE_COLOURS)
             self.norm = mcolors.BoundaryNorm([-0.5, 0.5, 1.5, 2.5], 3)
@@ -499,9 +609,49 @@ class FramePainter:
         head = f"{cfg.case.value}" + (f" — {cfg.title}" if cfg.title else "")
         head = textwrap.shorten(head, width=2 * self.layout.title_chars, placeholder=" …")
         lines = textwrap.wrap(head, self.layout.title_chars)[:2]
-        label = FIELD_STYLE[self.name][0].split(" [")[0]
+        label = FIELD_STYLE[self.name][0] if self.relative is None else RELATIVE_STYLE[self.name]
+        label = label.split(" [")[0]
+        if self.relative is not None:
+            label += f" ({RELATIVE_TITLE[self.relative]})"
+        if self.streamlines:
+            label += ", streamlines" + (" of u − u₀" if self.relative is not None else "")
         lines.append(f"{label} at t = {frame.time:.4g}")
+        if self.streamlines:
+            self.draw_streamlines(frame)
         self.title.set_text("\n".join(lines))
+
+    def streamline_grid(self):
+        """Cell centres over the fluid region for the streamlines: cells of side max(Δx, longest side / 160)."""
+        from .grid import regular_grid
+
+        dom = self.view.config.domain
+        return regular_grid(self.view.config, max(self.view.config.numerics.dx,
+                                                  max(dom.width, dom.height) / STREAMLINE_POINTS))
+
+    def streamline_velocity(self, frame: Frame):
+        """(x, y, u, v) on the streamline grid: the frame's velocity interpolated (``grid.frame_fields_at``),
+        less the undisturbed flow's with ``--relative``; masked inside the bodies."""
+        from .grid import frame_fields_at, inside_bodies
+
+        g = self.streamline_grid()
+        gx, gy = np.meshgrid(g.x, g.y)
+        got = frame_fields_at(self.view, frame, gx, gy)
+        u, v = got["u"].reshape(gx.shape), got["v"].reshape(gx.shape)
+        if self.relative is not None:
+            base = undisturbed(self.view, self.relative, gx, gy)
+            u, v = u - base["u"], v - base["v"]
+        bad = inside_bodies(self.view, frame.time, gx, gy) | ~np.isfinite(u) | ~np.isfinite(v)
+        return g.x, g.y, np.ma.array(u, mask=bad), np.ma.array(v, mask=bad)
+
+    def draw_streamlines(self, frame: Frame) -> None:
+        for artist in self.stream_artists:
+            artist.remove()
+        gx, gy, u, v = self.streamline_velocity(frame)
+        before = set(self.ax.get_children())
+        if np.ma.count(u) and float(np.ma.max(np.hypot(u, v))) > 0.0:
+            self.ax.streamplot(gx, gy, u, v, density=1.3, color="0.1", linewidth=0.6, arrowsize=0.7,
+                               zorder=3)
+        self.stream_artists = [a for a in self.ax.get_children() if a not in before]
 
     def pixel(self, x: float, y: float) -> tuple[int, int]:
         """(row, column) in the saved picture of the point (x, y) in data coordinates."""
@@ -522,6 +672,11 @@ class FramePainter:
 
 
 # ------------------------------------------------------------------------------------------ driving
+
+
+def picture_name(name: str, relative: str | None = None) -> str:
+    """The field part of the pictures' names: ``vorticity``, or ``vorticity-relative-shear``."""
+    return name if relative is None else f"{name}-relative-{relative}"
 
 
 def frame_file_name(stem: str, name: str, t: float, t_max: float) -> str:
@@ -559,10 +714,12 @@ class RenderResult:
 
 def render(run_path: str | os.PathLike, *, field_name: str = "vorticity", times=None, out_dir=None,
            animate=None, dpi: int = DEFAULT_DPI, fps: float = 4.0, limits: tuple[float, float] | None = None,
-           pictures: bool = True, progress: Callable[[str, int], None] | None = None) -> RenderResult:
+           pictures: bool = True, progress: Callable[[str, int], None] | None = None, relative: str | None = None,
+           streamlines: bool = False) -> RenderResult:
     """Draw ``field_name`` for the chosen frames: a PNG per frame into ``out_dir`` (when ``pictures``) and,
-    with ``animate``, one animation over the same frames. ``progress(kind, total)`` is called once with the
-    number of drawings to come and then ``progress("advance", 1)`` after each."""
+    with ``animate``, one animation over the same frames; with ``relative`` (one of ``RELATIVE``) the field
+    less that undisturbed flow's, with ``streamlines`` the velocity's streamlines on top. ``progress(kind, total)``
+    is called once with the number of drawings to come and then ``progress("advance", 1)`` after each."""
     run_path = Path(run_path)
     if field_name not in FIELDS:
         raise RenderError(f"{run_path}: --field: {field_name!r} is not a field; allowed values: {', '.join(FIELDS)}")
@@ -581,6 +738,7 @@ def render(run_path: str | os.PathLike, *, field_name: str = "vorticity", times=
             raise RenderError(f"{run_path}: --out {out}: is a file; give a directory")
     view = open_run(run_path)
     try:
+        check_relative(view, field_name, relative)
         chosen = choose_frames(view.frame_times, times, run_path)
         if pictures:
             try:
@@ -591,7 +749,7 @@ def render(run_path: str | os.PathLike, *, field_name: str = "vorticity", times=
         total = len(chosen) * ((1 if pictures else 0) + (1 if writer_kind else 0) + (0 if limits else 1))
         if progress:
             progress("total", total)
-        values = FieldCache(view, field_name)
+        values = FieldCache(view, field_name, relative=relative)
         if limits is None:
             # every frame's field first: the colour limits are shared by all the pictures
             stats = []
@@ -602,7 +760,7 @@ def render(run_path: str | os.PathLike, *, field_name: str = "vorticity", times=
             lim = combine_limits(field_name, stats)
         else:
             lim = limits
-        painter = FramePainter(view, field_name, lim, dpi)
+        painter = FramePainter(view, field_name, lim, dpi, relative, streamlines)
         written: list[Path] = []
         movie = None
         try:
@@ -612,7 +770,7 @@ def render(run_path: str | os.PathLike, *, field_name: str = "vorticity", times=
                 for k in chosen:
                     frame = view.frame(k)
                     painter.draw(frame, values.get(k, frame))
-                    path = out / frame_file_name(stem, field_name, frame.time, t_max)
+                    path = out / frame_file_name(stem, picture_name(field_name, relative), frame.time, t_max)
                     try:
                         painter.save(path)
                     except OSError as exc:
@@ -656,9 +814,10 @@ def _safe_stem(path: Path) -> str:
     return "".join(ch if ch.isalnum() or ch in "._=-" else "_" for ch in stem)
 
 
-def default_out_dir(run_path: str | os.PathLike, field_name: str) -> Path:
-    """``<run stem>_<field>/`` in the current directory."""
-    return Path.cwd() / f"{_safe_stem(Path(run_path))}_{field_name}"
+def default_out_dir(run_path: str | os.PathLike, field_name: str, relative: str | None = None) -> Path:
+    """``<run stem>_<field>/`` (``<run stem>_<field>-relative-<flow>/`` with ``--relative``) in the current
+    directory."""
+    return Path.cwd() / f"{_safe_stem(Path(run_path))}_{picture_name(field_name, relative)}"
 
 
 def progress_reporter(enabled: bool):
@@ -691,4 +850,5 @@ def stderr_is_terminal() -> bool:
 
 
 __all__ = ["render", "RenderError", "FIELDS", "vorticity", "open_run", "choose_frames", "FramePainter",
-           "field_values", "colour_limits", "body_state", "picture_extent", "default_out_dir"]
+           "field_values", "colour_limits", "body_state", "picture_extent", "default_out_dir", "particle_operators",
+           "undisturbed", "RELATIVE"]
