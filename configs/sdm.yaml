@@ -20,6 +20,8 @@ bodies:
   - name: disc
     diameter: 1.0
     center: [4.0, 1.0]
+initial_flow:
+  kind: linear_shear  # the walls' Couette profile
 numerics:
   scheme: WHM
   viscosity_ratio: 100

@@ -8,6 +8,8 @@ domain:
   height: 1.0
   periodic_x: true
   periodic_y: true
+initial_flow:
+  kind: taylor_green
 numerics:
   resolution: 50
 time:

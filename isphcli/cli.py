@@ -307,8 +307,7 @@ def run(
             initial = simulation.build_setup(case)
             setup = simulation.describe_setup(case, initial)
         except NotImplementedError as exc:
-            raise ConfigError(config_path, "case",
-                              f"{case.case.value!r} cannot be run by this version: {exc}") from None
+            raise ConfigError(config_path, "", f"this case cannot be run by this version: {exc}") from None
     except ConfigError as exc:
         raise _fail(exc) from None
 
@@ -381,7 +380,8 @@ def validate(
         groups = ", ".join(f"{k} = {v:.6g}" for k, v in loaded.dimensionless_groups().items())
         n = len(loaded.bodies)
         bodies = "no bodies" if n == 0 else "1 body" if n == 1 else f"{n} bodies"
-        print(f"ok: {path}: case {loaded.case.value}, {bodies}, {groups}; "
+        label = f"case {loaded.case}" if loaded.case else "no case label"
+        print(f"ok: {path}: {label}, {bodies}, {groups}; "
               f"config_hash {config_hash(loaded)}", file=sys.stderr)
 
 

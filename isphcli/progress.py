@@ -121,7 +121,8 @@ class RunReporter:
         self._config = config
         n = total_particles(setup)
         count = f"{n:,} particles, " if n is not None else ""
-        self._line(f"isph run: {config.case.value} from {config_path}: {count}t_end = {config.time.end:g}, "
+        label = f"{config.case} from " if config.case else ""
+        self._line(f"isph run: {label}{config_path}: {count}t_end = {config.time.end:g}, "
                    f"scheme {config.numerics.scheme.value}, λ_μ = {config.numerics.viscosity_ratio:g}, "
                    f"{resolution_label(config)}/Δx = {config.numerics.resolution:g} -> {output_path}")
         if not self.live:
@@ -183,7 +184,8 @@ class RunReporter:
     def finish(self, record: RunRecord, output_path: Path | None) -> None:
         where = str(output_path) if output_path else "NOT WRITTEN"
         rate = particle_steps_per_s(record)
-        divergence = (divergence_summary(record.time, record.max_divergence, self._config)
+        divergence = (divergence_summary(record.time, record.max_divergence, self._config,
+                                         record.mean_divergence or None)
                       if self._config is not None else None)
         if not self.live:
             self._line(f"isph run: {record.status}: {record.steps:,} steps, wall {format_duration(record.wall_time_s)}"

@@ -66,7 +66,8 @@ class RunRecord:
     pressure_residual: list[float] = field(default_factory=list)
     viscous_iterations: list[int] = field(default_factory=list)
     kinetic_energy: list[float] = field(default_factory=list)  # fluid kinetic energy Σ m |u|²/2
-    max_divergence: list[float] = field(default_factory=list)
+    max_divergence: list[float] = field(default_factory=list)  # largest |∇·u| over the fluid particles
+    mean_divergence: list[float] = field(default_factory=list)  # mean |∇·u| over the fluid particles
     contact_steps: list[int] = field(default_factory=list)
 
     frame_time: list[float] = field(default_factory=list)  # every frame taken, streamed or kept

@@ -32,7 +32,7 @@ def describe_setup(config: CaseConfig, setup: Setup | None = None) -> dict:
     setup = setup if setup is not None else build(config)
     n = config.numerics
     return {
-        "case": config.case.value,
+        "case": config.case or "",
         "particles": setup.particles.count,
         "by_phase": setup.particles.counts_by_phase(),
         "bodies": {name: int(setup.bodies.start[k + 1] - setup.bodies.start[k])
@@ -75,7 +75,9 @@ def _sample(record: RunRecord, solver: StepSolver, t: float, dt: float, sink: Fr
     record.pressure_residual.append(float(solver.pressure_residual))
     record.viscous_iterations.append(int(solver.viscous_iterations))
     record.kinetic_energy.append(solver.kinetic_energy())
-    record.max_divergence.append(solver.max_divergence())
+    peak, mean = solver.divergence_max_mean()
+    record.max_divergence.append(peak)
+    record.mean_divergence.append(mean)
     record.contact_steps.append(int(solver.contact_steps[0]))
     sink.sample(record)
 

@@ -791,9 +791,16 @@ class StepSolver:
         return float(0.5 * np.sum(self.mass[m] * (P.u[m] ** 2 + P.v[m] ** 2)))
 
     def max_divergence(self) -> float:
+        return self.divergence_max_mean()[0]
+
+    def divergence_max_mean(self) -> tuple[float, float]:
+        """The largest and the mean |∇·u| over the fluid particles, from one divergence pass."""
         P = self.p
         self.nl.update(P.x, P.y)
         op.divergence(P.x, P.y, self.box, self.nl.start, self.nl.index, self.s.h, self.vol, self.a_inv, P.u, P.v,
                       self.div)
         m = P.phase == FLUID
-        return float(np.max(np.abs(self.div[m]))) if m.any() else 0.0
+        if not m.any():
+            return 0.0, 0.0
+        d = np.abs(self.div[m])
+        return float(np.max(d)), float(np.mean(d))

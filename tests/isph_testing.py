@@ -75,6 +75,7 @@ def synthetic_record(n_samples: int = 5, n_frames: int = 2, bodies=("disc",), n_
         record.viscous_iterations.append(0)
         record.kinetic_energy.append(0.01 * k)
         record.max_divergence.append(1e-6)
+        record.mean_divergence.append(2e-7)
     for k in range(n_frames):
         record.frame_time.append(0.2 * k)
         for name in ("particle_x", "particle_y", "particle_u", "particle_v", "particle_p"):

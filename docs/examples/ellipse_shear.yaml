@@ -2,7 +2,7 @@
 # flow and free to turn: a Jeffery orbit. Based on configs/sdr.yaml: channel 4 A wide between walls moving at
 # ∓1 (γ̇ = 0.5), periodic along the flow over 8 A, the fluid starting from the linear profile. Re = U A/ν = 1
 # with U the wall speed, so γ̇ A²/ν = 0.5. Walk-through: docs/own_case.md.
-case: sdr  # required, one of the nine benchmark names (docs/own_case.md: what it changes)
+case: ellipse_shear  # a free label, optional: it selects nothing (docs/own_case.md)
 title: Ellipse r = 2 held on the centreline of plane Couette flow, free to turn
 physics:
   reynolds: 1
@@ -23,7 +23,7 @@ bodies:
     angle: 0.0         # major axis along the flow
     motion: rotating   # the centre is held; the body turns under the fluid's torque
 initial_flow:
-  kind: linear_shear   # the walls' Couette profile, whatever `case` says
+  kind: linear_shear   # the walls' Couette profile (the default is rest)
 numerics:
   scheme: WHM
   viscosity_ratio: 100

@@ -1,7 +1,7 @@
 """Case builders: a resolved config → initial particles, walls and bodies.
 
-Every case shares one builder; what differs between cases is in the config (domain, walls, bodies)
-and in the initial fluid velocity, chosen here by case name.
+Every case shares one builder; what differs between cases is in the config (domain, walls, bodies, and the
+initial fluid velocity, ``initial_flow.kind``); the case's name selects nothing.
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config.models import BodyFill, BodyShape, CaseConfig, CaseName, InitialFlowKind
+from ..config.models import BodyFill, BodyShape, CaseConfig, InitialFlowKind
 from ..particles import FLUID, SOLID, WALL, Bodies, ParticleSet
 from ..sph.neighbors import Box
 from .geometry import disc_rings, ellipse_rings, inside_shape, lattice_sites, offset_fill
@@ -32,15 +32,14 @@ def initial_fluid_velocity(config: CaseConfig, x: np.ndarray, y: np.ndarray) -> 
     """The fluid's velocity at t = 0 (``initial_flow``; docs/config.md)."""
     flow = config.initial_flow
     kind = flow.kind
-    if kind is InitialFlowKind.case:
-        kind = {CaseName.taylor_green: None, CaseName.sdm: InitialFlowKind.linear_shear,
-                CaseName.sdr: InitialFlowKind.linear_shear}.get(config.case, InitialFlowKind.rest)
+    if kind is InitialFlowKind.case:  # a validated config names the benchmark's own flow (config/models.py)
+        raise ValueError("initial_flow.kind 'case' reached the builder unresolved: validate the config first")
     u = np.zeros_like(x)
     v = np.zeros_like(x)
     ub = config.physics.wall_velocity_bottom
     ut = config.physics.wall_velocity_top
     height = config.domain.height
-    if kind is None:
+    if kind is InitialFlowKind.taylor_green:
         kx = 2.0 * math.pi / config.domain.width
         ky = 2.0 * math.pi / height
         u = -np.cos(kx * x) * np.sin(ky * y)

@@ -85,7 +85,7 @@ def unknown_key_error(file, root, loc: tuple, line=None, source="") -> ConfigErr
 
 # ------------------------------------------------------------------------------ pydantic's errors
 
-_SECTION_KEY = re.compile(r"\b(?:case|title|physics|domain|bodies|numerics|time|output)(?:\.\w+)*")
+_SECTION_KEY = re.compile(r"\b(?:case|title|physics|domain|bodies|contact|initial_flow|numerics|time|output)(?:\.\w+)*")
 
 
 def section_key_in(message: str) -> str:

@@ -110,6 +110,15 @@ class InitialFlowKind(str, Enum):
     linear_shear = "linear_shear"
     channel_steady = "channel_steady"
     rigid_rotation = "rigid_rotation"
+    taylor_green = "taylor_green"
+
+
+# what ``initial_flow.kind: case`` stood for, by benchmark (configs/<name>.yaml name theirs)
+BENCHMARK_INITIAL_FLOW = {name.value: InitialFlowKind.rest for name in CaseName} | {
+    CaseName.taylor_green.value: InitialFlowKind.taylor_green,
+    CaseName.sdr.value: InitialFlowKind.linear_shear,
+    CaseName.sdm.value: InitialFlowKind.linear_shear,
+}
 
 
 class BodyShape(str, Enum):
@@ -164,12 +173,13 @@ class Domain(_Strict):
 
 class InitialFlow(_Strict):
     kind: InitialFlowKind = _field(
-        InitialFlowKind.case,
-        "fluid velocity at t = 0: 'case' (the case's own: the Taylor–Green field for taylor_green, the linear "
-        "shear profile between the walls for sdr and sdm, rest otherwise); 'rest'; 'uniform' (`velocity`); "
-        "'linear_shear' (the walls' Couette profile); 'channel_steady' (the steady profile of the channel under "
-        "its walls and a body force along x: Couette plus Poiseuille); 'rigid_rotation' (`angular_velocity` "
-        "about `center`)",
+        InitialFlowKind.rest,
+        "fluid velocity at t = 0: 'rest'; 'uniform' (`velocity`); 'linear_shear' (the walls' Couette profile); "
+        "'channel_steady' (the steady profile of the channel under its walls and a body force along x: Couette "
+        "plus Poiseuille); 'rigid_rotation' (`angular_velocity` about `center`); 'taylor_green' (u = −cos kx sin ky, "
+        "v = sin kx cos ky, k = 2π/width along x and 2π/height along y); 'case', only where `case` names a "
+        "benchmark, the flow that benchmark starts from, replaced by its own name on loading (taylor_green for "
+        "taylor_green, linear_shear for sdr and sdm, rest for the others)",
     )
     velocity: Vec2 = _field((0.0, 0.0), "velocity of the 'uniform' state", "U")
     angular_velocity: float = _field(0.0, "angular velocity of the 'rigid_rotation' state, counter-clockwise", "U/L")
@@ -436,7 +446,11 @@ class Output(_Strict):
 
 
 class CaseConfig(_Strict):
-    case: CaseName = _field(..., "benchmark geometry and initial state")
+    case: str | None = _field(
+        None, "a label of the case, shown in the run's start line, `isph info` and the figures' titles, and "
+        "written to the run file; free text (it selects nothing: the initial flow is `initial_flow.kind`, a "
+        "report's comparison its `--reference` or the study's `reference`)", min_length=1,
+    )
     title: str = _field("", "free text carried into the run file")
     physics: Physics = Field(default_factory=Physics)
     domain: Domain = Field(default_factory=Domain)
@@ -446,6 +460,25 @@ class CaseConfig(_Strict):
     numerics: Numerics = Field(default_factory=Numerics)
     time: Time = Field(default_factory=Time)
     output: Output = Field(default_factory=Output)
+
+    @property
+    def label(self) -> str:
+        """The case's label and title for headings ("sdr — a disc in shear"); empty when neither is given."""
+        return " — ".join(part for part in (self.case, self.title) if part)
+
+    @model_validator(mode="after")
+    def _benchmark_flow_is_named(self):
+        """``initial_flow.kind: case`` (configs and run files of earlier versions) becomes the benchmark's own
+        flow by name, so that the resolved config states it; it needs ``case`` to name a benchmark."""
+        if self.initial_flow.kind is InitialFlowKind.case:
+            if self.case not in BENCHMARK_INITIAL_FLOW:
+                got = f"case is {self.case!r}" if self.case is not None else "no case is given"
+                raise ValueError(
+                    f"initial_flow.kind: 'case' (the benchmark's own initial flow) needs `case` to name a benchmark "
+                    f"({', '.join(BENCHMARK_INITIAL_FLOW)}), and {got}; name the flow instead, allowed values: "
+                    + ", ".join(k.value for k in InitialFlowKind if k is not InitialFlowKind.case))
+            self.initial_flow.kind = BENCHMARK_INITIAL_FLOW[self.case]
+        return self
 
     @model_validator(mode="after")
     def _geometry_is_consistent(self):

@@ -229,6 +229,8 @@ def _record_from(arrays: dict, meta: dict) -> RunRecord:
     record = RunRecord(body_names=list(meta["body_names"]), particle_phase=arrays["record.particle_phase"],
                        particle_body=arrays["record.particle_body"], attrs=dict(meta["attrs"]))
     for name in _RECORD_SERIES:
+        if f"record.{name}.__len__" not in arrays:  # a series recorded since the checkpoint was written
+            continue  # (mean_divergence): left empty, so the run file goes without it
         n = int(arrays[f"record.{name}.__len__"])
         a = arrays[f"record.{name}"]
         if n == 0:

@@ -48,7 +48,8 @@ def describe(path: str | os.PathLike) -> str:
         lines: list[str] = []
         add = lines.append
         title = a.get("title") or (config.title if config else "")
-        add(f"{path}: {a.get('case', '?')}" + (f" — {title}" if title else ""))
+        label = " — ".join(part for part in (str(a.get("case") or ""), str(title or "")) if part)
+        add(f"{path}" + (f": {label}" if label else ""))
 
         phase = np.asarray(ds["particle_phase"].values)
         counts = {name: int(np.sum(phase == k)) for k, name in enumerate(("fluid", "solid", "wall"))}
@@ -89,7 +90,8 @@ def describe(path: str | os.PathLike) -> str:
             + (f" (t = {', '.join(_num(t, 4) for t in frames)})" if 0 < frames.size <= 8 else
                f" (t = {_num(frames[0])} to {_num(frames[-1])})" if frames.size else ""))
         if config is not None and "max_divergence" in ds:
-            summary = divergence_summary(times, ds["max_divergence"].values, config)
+            summary = divergence_summary(times, ds["max_divergence"].values, config,
+                                         ds["mean_divergence"].values if "mean_divergence" in ds else None)
             if summary is not None:
                 add(f"  ∇·u         {summary[0]}")
         if n_body:

@@ -606,7 +606,7 @@ class FramePainter:
                 spoke.set_data([cx, cx + a * math.cos(angle)], [cy, cy + a * math.sin(angle)])
                 centre.set_data([cx], [cy])
         cfg = self.view.config
-        head = f"{cfg.case.value}" + (f" — {cfg.title}" if cfg.title else "")
+        head = cfg.label
         head = textwrap.shorten(head, width=2 * self.layout.title_chars, placeholder=" …")
         lines = textwrap.wrap(head, self.layout.title_chars)[:2]
         label = FIELD_STYLE[self.name][0] if self.relative is None else RELATIVE_STYLE[self.name]

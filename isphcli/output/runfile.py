@@ -108,7 +108,7 @@ def run_attributes(record: RunRecord, config: CaseConfig) -> dict:
     n_particle = record.particles
     wall = float(record.wall_time_s)
     attrs = {
-        "case": config.case.value,
+        "case": config.case or "",  # the label, empty when the config gives none
         "title": config.title,
         "config": resolved_yaml(config),
         "config_hash": config_hash(config),

@@ -47,6 +47,7 @@ SERIES: dict[str, Series] = {
     "viscous_iterations": Series(False, I4, "1", "iterations of the implicit viscous solve (0 when explicit)", False),
     "kinetic_energy": Series(False, F8, "rho_f U^2 L^2", "fluid kinetic energy, sum of m |u|^2 / 2", False),
     "max_divergence": Series(False, F8, "U/L", "largest |div u| over fluid particles after the correction", False),
+    "mean_divergence": Series(False, F8, "U/L", "mean |div u| over fluid particles after the correction", False),
     "contact_steps": Series(False, I4, "1", "steps so far in which a near-contact force acted", False),
 }
 

@@ -18,20 +18,32 @@ def flow_rate(config) -> tuple[str, float]:
     return ("γ̇", shear) if shear > 0 and not dom.periodic_y else ("U/L", 1.0)
 
 
-def divergence_summary(time, max_divergence, config) -> tuple[str, bool] | None:
-    """``(text, warn)`` on the sampled max |∇·u| relative to ``flow_rate``: its largest value and its mean over
-    the samples, leaving out the sample at the first time (the initial field, before any projection)."""
+def divergence_summary(time, max_divergence, config, mean_divergence=None) -> tuple[str, bool] | None:
+    """``(text, warn)`` on the sampled |∇·u| relative to ``flow_rate``, leaving out the sample at the first time
+    (the initial field, before any projection): the largest of the per-sample maxima over the fluid particles,
+    and the mean over the fluid particles (``mean_divergence``) averaged over the samples. A run file written
+    before ``mean_divergence`` was recorded has only the maxima: their mean over the samples is given instead,
+    and said to be that."""
     t = np.asarray(time, dtype=float)
     d = np.asarray(max_divergence, dtype=float)
     if t.size == 0 or d.size != t.size:
         return None
-    keep = (t > t[0]) & np.isfinite(d)
+    m = None if mean_divergence is None else np.asarray(mean_divergence, dtype=float)
+    if m is not None and m.size != t.size:
+        m = None
+    keep = (t > t[0]) & np.isfinite(d) & (np.isfinite(m) if m is not None else True)
     if not keep.any():
         return None
     label, rate = flow_rate(config)
-    peak, mean = float(d[keep].max()), float(d[keep].mean())
+    peak = float(d[keep].max())
     warn = peak > DIVERGENCE_WARNING * rate
-    text = (f"max |∇·u| {peak:.3g} = {100 * peak / rate:.3g} % of {label} = {rate:g}, mean over samples "
+    if m is not None:
+        mean = float(m[keep].mean())
+        what = "mean over the fluid particles"
+    else:
+        mean = float(d[keep].mean())
+        what = "mean of the samples' max (no mean_divergence recorded)"
+    text = (f"max |∇·u| {peak:.3g} = {100 * peak / rate:.3g} % of {label} = {rate:g}, {what} "
             f"{mean:.3g} = {100 * mean / rate:.3g} %")
     if warn:
         text += f"; WARNING: above {100 * DIVERGENCE_WARNING:g} %"

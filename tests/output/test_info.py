@@ -75,15 +75,22 @@ def test_info_reports_the_divergence_against_the_flow_s_rate_and_warns_above_the
     (tmp_path / "still.yaml").write_text(SMALL_CASE)
     loud = synthetic_record()
     loud.max_divergence = [0.5, 0.1, 0.05, 0.08, 0.02]  # the first, the initial field, is left out
+    loud.mean_divergence = [0.3, 0.02, 0.01, 0.01, 0.0]  # the particles' mean at each sample
     quiet = synthetic_record()
     quiet.max_divergence = [0.5, 0.01, 0.005, 0.0125, 0.0]
+    earlier = synthetic_record()  # a run file written before mean_divergence was recorded
+    earlier.max_divergence = list(loud.max_divergence)
+    earlier.mean_divergence = []
     lines = {}
     for name, record, config in (("loud", loud, "shear.yaml"), ("quiet", quiet, "shear.yaml"),
-                                 ("still", synthetic_record(), "still.yaml")):
+                                 ("still", synthetic_record(), "still.yaml"), ("earlier", earlier, "shear.yaml")):
         path = write_run_file(record, load_case(tmp_path / config), tmp_path / f"{name}.nc")
         result = runner.invoke(app, ["info", str(path)])
         assert result.exit_code == 0, result.output
         lines[name] = next(line for line in result.output.splitlines() if line.strip().startswith("∇·u"))
-    assert "max |∇·u| 0.1 = 40 % of γ̇ = 0.25, mean over samples 0.0625 = 25 %; WARNING: above 5 %" in lines["loud"]
+    assert ("max |∇·u| 0.1 = 40 % of γ̇ = 0.25, mean over the fluid particles 0.01 = 4 %; WARNING: above 5 %"
+            in lines["loud"])
+    assert ("max |∇·u| 0.1 = 40 % of γ̇ = 0.25, mean of the samples' max (no mean_divergence recorded) 0.0625 = 25 %"
+            in lines["earlier"])
     assert "0.0125 = 5 % of γ̇ = 0.25" in lines["quiet"] and "WARNING" not in lines["quiet"]
     assert "1e-06 = 0.0001 % of U/L = 1" in lines["still"] and "WARNING" not in lines["still"]

@@ -67,7 +67,8 @@ def test_vorticity_of_the_taylor_green_vortex_across_periodic_edges():
     the neighbours of edge particles found through the periodic images."""
     from isphcli.cases.builders import build
 
-    config = config_from_mapping({"case": "taylor_green", "physics": {"reynolds": 100.0},
+    config = config_from_mapping({"case": "taylor_green", "initial_flow": {"kind": "taylor_green"},
+                                  "physics": {"reynolds": 100.0},
                                   "domain": {"width": 1.0, "height": 1.0, "periodic_x": True, "periodic_y": True},
                                   "numerics": {"resolution": 40}}, {}, file="test")
     setup = build(config)
@@ -230,7 +231,7 @@ def test_a_run_without_bodies_or_walls(tmp_path):
     from tests.isph_testing import run_isph
 
     (tmp_path / "tg.yaml").write_text(yaml.safe_dump({
-        "case": "taylor_green", "physics": {"reynolds": 100.0},
+        "case": "taylor_green", "initial_flow": {"kind": "taylor_green"}, "physics": {"reynolds": 100.0},
         "domain": {"width": 1.0, "height": 1.0, "periodic_x": True, "periodic_y": True},
         "numerics": {"resolution": 16}, "time": {"end": 0.05, "interval": 0.01, "frame_interval": 0.05}}))
     result = run_isph("run", "tg.yaml", "--quiet", "--threads", "1", cwd=tmp_path)

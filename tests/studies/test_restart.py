@@ -16,7 +16,8 @@ ROOT = Path(__file__).resolve().parents[2]
 
 SERIES = ("time", "body_x", "body_y", "body_u", "body_v", "body_omega", "body_theta", "body_contact_fx",
           "body_contact_fy", "body_gap", "body_wall_gap", "contact_steps", "dt", "pressure_iterations",
-          "pressure_residual", "viscous_iterations", "kinetic_energy", "max_divergence", "frame_time", "particle_x",
+          "pressure_residual", "viscous_iterations", "kinetic_energy", "max_divergence", "mean_divergence",
+          "frame_time", "particle_x",
           "particle_y", "particle_u", "particle_v", "particle_p")
 
 
