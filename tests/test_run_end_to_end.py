@@ -44,5 +44,6 @@ def test_run_writes_a_complete_run_file(tmp_path):
     assert np.abs(v).max() < 1e-8
     assert analytic.relative_l2(u, analytic.poiseuille(y, 0.0025)) < 0.07  # 5.8 % after five steps
     lines = result.stderr.strip().splitlines()
-    assert len(lines) == 3 and lines[1].startswith("isph run: completed: 5 steps")
+    assert len(lines) == 4 and lines[1].startswith("isph run: completed: 5 steps")
     assert lines[2].startswith("isph run: ∇·u: max |∇·u|")  # the incompressibility line (output/summary.py)
+    assert lines[3].startswith("isph run: final checkpoint ")  # kept for `isph run --continue`

@@ -154,9 +154,9 @@ def frame_fields_at(view, frame, tx, ty, order: int = 1, operators=None) -> dict
     """u, v, p and vorticity of one particle frame of a ``render.RunView`` at the points tx, ty (flattened),
     by ``interpolate`` from the fluid and body particles; with the key ``used`` (per point, as ``interpolate``
     returns it)."""
-    from .render import particle_operators
+    from .frames import particle_operators
 
-    from .render import WALL
+    from .frames import WALL
 
     ops = operators or particle_operators(frame.x, frame.y, view.phase, view.config, view.setup.box)
     w = ops.vorticity(frame.u, frame.v)
@@ -171,7 +171,7 @@ def inside_bodies(view, t: float, x, y) -> np.ndarray:
     """Whether each point lies inside a body's outline at time t (the outline ``isph render`` draws, with its
     periodic images)."""
     from ..cases.geometry import inside_shape
-    from .render import body_state
+    from .frames import body_state
 
     cfg, dom = view.config, view.config.domain
     x, y = np.asarray(x, float), np.asarray(y, float)
@@ -216,7 +216,7 @@ def grid_frames(run_path, spacing: float | None = None, times=None, order: int =
     import xarray as xr
 
     from .. import __version__
-    from .render import RenderError, choose_frames, open_run
+    from .frames import RenderError, choose_frames, open_run
 
     run_path = Path(run_path)
     try:
