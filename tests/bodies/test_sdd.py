@@ -22,6 +22,22 @@ def test_held_disc_feels_its_buoyant_weight():
     assert abs(np.asarray(rec.body_fx)[-1, 0]) < 1e-6
 
 
+def test_a_released_disc_starts_with_the_added_mass_acceleration_of_potential_flow():
+    """Released from rest, a cylinder first accelerates as in potential flow, its buoyant weight against its own mass
+    and the fluid's added mass ρ_f A (coefficient 1): a = (λ_ρ − 1)/(λ_ρ + 1) g = 0.1111 g at λ_ρ = 1.25. Viscous
+    (Basset) drag then grows as √t. The velocity correction of Eq. (25) divides each particle's pressure gradient by
+    its own density: taken with the fluid's, the body's pressure force would be λ_ρ times too large and a about 10 %
+    low. Measured (the shape's weight, D/Δx = 8, Δt = 0.0025, v(0.02)/0.02): 0.1092, −1.7 %; with the paper's
+    masses 0.1107 at this step, 0.1140 at Δt = 0.005 and 0.1085 at D/Δx = 12: within 2.6 %, hence the 4 % band."""
+    cfg = load("sdd", numerics__dt_max=0.0025, numerics__body_mass="geometric", time__end=0.02,
+               time__interval=0.02, **QUICK)
+    rec = run_simulation(cfg)
+    acceleration = -float(np.asarray(rec.body_v)[-1, 0]) / 0.02
+    potential_flow = (1.25 - 1.0) / (1.25 + 1.0)
+    print("mean acceleration to t = 0.02:", acceleration, "potential flow:", potential_flow)
+    assert acceleration == pytest.approx(potential_flow, rel=0.04)
+
+
 def test_neutrally_buoyant_disc_stays_at_rest():
     rec = run_simulation(load("sdd", physics__density_ratio=1.0, time__end=2.0, **QUICK))
     assert rec.status == "completed"
