@@ -11,6 +11,8 @@ from isphcli.creeping_flow import confined_translation_drag
 from isphcli.studies.comparisons.settling import stokes_settling_speed
 from tests.validation.runner import load, observed_order, run
 
+pytestmark = pytest.mark.validation  # an exact value at the cheapest resolution (docs/results.md, Validation suite)
+
 # a box 8 × 16 (its ends one width from the disc add 1.6e-6 of the drag), to t = 2
 SHORT_BOX = dict(domain__height=16.0, bodies__0__center=[4.0, 8.0], time__end=2.0)
 

@@ -31,6 +31,7 @@ def exact_rate():
 BAND_AT_8 = {"stress": 0.008, "body_relative": 0.015}
 
 
+@pytest.mark.validation  # the free body's rotation in shear of docs/results.md, Validation suite
 @pytest.mark.parametrize("form", ["stress", "body_relative"])
 def test_free_disc_turns_at_the_creeping_flow_rate_of_its_channel(form, exact_rate):
     error = _rate(form, 8) / exact_rate - 1.0
