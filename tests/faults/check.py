@@ -1,10 +1,10 @@
 """The mutation check: deliberate faults in the solver, applied one at a time to a copy of the package, each run
-against the physics tests chosen for it; prints which tests catch each fault and whether any of them is more than
-a pin (a test that only fixes numbers of an earlier run).
+against the physics tests chosen for it, the pins (tests that only fix numbers of an earlier run) left out;
+prints the first test that catches each fault.
 
     python tests/faults/check.py [--only NAME ...] [--list] [--markdown]
 
-A fault that no test catches, or only a pin, makes the check exit 1. The faults and the tests run for each are
+A fault that no physics test catches makes the check exit 1. The faults and the tests run for each are
 ``FAULTS`` below; the tests are chosen by the physics the fault breaks, so that the check takes minutes, not the
 whole suite for each fault. Each fault's text must occur exactly once in its file (else the check stops: the
 code moved and the fault must be rewritten).
@@ -128,9 +128,12 @@ def run_fault(fault: Fault, work: Path) -> dict:
     _apply(tree, fault)
     env = dict(os.environ, PYTHONPATH=str(tree), NUMBA_CACHE_DIR=str(work / "numba-cache"))
     t0 = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:randomly", "-p", "no:cacheprovider",
-                           "-rfE", *fault.tests], cwd=tree, env=env, capture_output=True, text=True)
-    failed = [f.split("[")[0] if f.split("[")[0] in PINS else f for f in _failed(proc.stdout)]
+    # the pins are left out and the run stops at its first failure: the test named is then the first physics
+    # test, in the order of ``fault.tests``, that the fault breaks
+    deselect = [arg for pin in sorted(PINS) for arg in ("--deselect", pin)]
+    proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:randomly", "-p", "no:cacheprovider",
+                           "-rfE", *deselect, *fault.tests], cwd=tree, env=env, capture_output=True, text=True)
+    failed = _failed(proc.stdout)
     physics = [f for f in failed if f.split("[")[0] not in PINS]
     return {"fault": fault.name, "failed": failed, "physics": physics, "seconds": time.perf_counter() - t0,
             "returncode": proc.returncode}
@@ -156,13 +159,13 @@ def main(argv=None) -> int:
         for f in faults:
             r = run_fault(f, Path(tmp))
             results.append(r)
-            verdict = "caught" if r["physics"] else ("PIN ONLY" if r["failed"] else "NOT CAUGHT")
+            verdict = "caught" if r["physics"] else "NOT CAUGHT"
             print(f"{verdict:10s} {f.name} ({r['seconds']:.0f} s): {', '.join(r['failed']) or '-'}", flush=True)
     if args.markdown:
-        print("\n| fault | caught by (first physics test) | tests failing | time |\n|---|---|---|---|")
+        print("\n| fault | caught first by | time |\n|---|---|---|")
         for r in results:
-            first = r["physics"][0] if r["physics"] else "**none**"
-            print(f"| {r['fault']} | `{first}` | {len(r['failed'])} | {r['seconds']:.0f} s |")
+            first = f"`{r['physics'][0]}`" if r["physics"] else "**none**"
+            print(f"| {r['fault']} | {first} | {r['seconds']:.0f} s |")
     return 0 if all(r["physics"] for r in results) else 1
 
 
