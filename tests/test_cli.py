@@ -242,6 +242,9 @@ def test_the_own_case_page_shows_its_example_config_and_the_messages_validate_gi
         result = run_isph("validate", "docs/examples/ellipse_shear.yaml", "--set", override, cwd=REPO)
         assert result.returncode == 2
         assert f"--set {override}\n{result.stderr}" in page, result.stderr
+    second = REPO / "docs" / "examples" / "discs_passing_shear.yaml"
+    assert f"```yaml\n{second.read_text(encoding='utf-8')}```" in page
+    assert CliRunner().invoke(app, ["validate", str(second)]).exit_code == 0
 
 
 # -------------------------------------------------------------------- every shipped config and study
