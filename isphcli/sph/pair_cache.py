@@ -366,8 +366,8 @@ def assemble_body_relative_matrix(x, y, box, first, count, neighbour, dwr, eta2,
             j = neighbour[k]
             dx, dy = _displacement(x, y, i, j, len_x, len_y, per_x, per_y)
             lap_k = laplacian_factor(dwr[k], dx * dx + dy * dy, eta2)
-            inside = body_of[i] >= 0 and body_of[i] == body_of[j]
-            kappa = mu_base if inside else harmonic_mean(mu[i], mu[j])
+            inner = pair_form(VISCOUS_BODY_RELATIVE, body_of[i], body_of[j]) == VISCOUS_STRESS
+            kappa = mu_base if inner else harmonic_mean(mu[i], mu[j])
             kij = -volume[i] * volume[j] * kappa * lap_k
             data[k] = -kij
             diag += kij
