@@ -49,14 +49,14 @@ def measure(aspect: float, resolution: float, fill: str, angle: float = 0.0) -> 
     solver = StepSolver(config, setup)
     p, B = setup.particles, setup.bodies
     on = B.particles[B.start[0]:B.start[1]]
-    vol = solver.mass / p.rest_density  # 1/ψ⁰_i
+    vol = solver.fields.mass / p.rest_density  # 1/ψ⁰_i
     psi = 1.0 / vol
     a, b = config.bodies[0].semi_axes
     area = math.pi * a * b
     cx, cy = config.bodies[0].center
     r2 = (p.x[on] - cx) ** 2 + (p.y[on] - cy) ** 2
     inertia = float(np.sum(vol[on] * r2)) / (math.pi * a * b * (a * a + b * b) / 4.0)
-    reach = solver.s.support
+    reach = solver.settings.support
     dist_body = np.hypot(p.x - cx, p.y - cy) - a
     dist_wall = np.minimum.reduce([p.x, BOX - p.x, p.y, BOX - p.y])
     bulk = (p.phase == FLUID) & (dist_body > reach + 1e-9) & (dist_wall > reach + 1e-9)
@@ -67,7 +67,7 @@ def measure(aspect: float, resolution: float, fill: str, angle: float = 0.0) -> 
     return {
         "aspect": aspect, "resolution": resolution, "fill": fill, "angle": angle, "n": int(on.size),
         "density": on.size * config.numerics.dx ** 2 / area,
-        "volume_ratio": float(np.sum(vol[on])) / area, "solver_volume_ratio": float(solver.body_volume_ratio[0]),
+        "volume_ratio": float(np.sum(vol[on])) / area, "solver_volume_ratio": float(solver.fields.body_volume_ratio[0]),
         "inertia_ratio": inertia, "psi_mean": float(np.mean(psi[on])) / psi_f,
         "psi_spread": float(np.std(psi[on])) / psi_f, "nn": float(nn),
     }

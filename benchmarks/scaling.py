@@ -59,16 +59,17 @@ def main(argv=None) -> int:
         viscous_its = pressure_its = 0
         for _ in range(args.steps):
             solver.advance(solver.time_step())
-            viscous_its += solver.viscous_iterations
-            pressure_its += solver.pressure_iterations
+            viscous_its += solver.viscous.iterations
+            pressure_its += solver.projection.iterations
         per_step = (time.perf_counter() - t0) / args.steps
         totals = solver.timer.totals
         total = sum(totals.values())
         shares = ", ".join(f"{k} {100 * v / total:.0f}%" for k, v in sorted(totals.items(), key=lambda kv: -kv[1])[:5])
-        P = solver.p
+        P = solver.particles
         work = (np.zeros(solver.n), np.zeros(solver.n), np.zeros(solver.n))
         pass_s = seconds_per_call(
-            lambda: fused_pass(P.x, P.y, solver.box, solver.nl.start, solver.nl.index, solver.s.h, *work), reps=5)
+            lambda: fused_pass(P.x, P.y, solver.box, solver.nl.start, solver.nl.index, solver.settings.h, *work),
+            reps=5)
         rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
         print(f"ROW {solver.n} {per_step} {pass_s} {rss}")
         print(f"D/dx {res:5.1f}  particles {solver.n:9,d}  steps {args.steps}  {1e3 * per_step:9.1f} ms/step  "

@@ -45,20 +45,25 @@ def child(tree: str, resolution: float, viscous: str, threads: int, steps: int, 
     for _ in range(steps):
         solver.advance(solver.time_step())
     per_step = (time.perf_counter() - t0) / steps
-    P = solver.p
+    # the trees before and after the step became stages name the particles, settings and statistics apart
+    P = getattr(solver, "particles", None) or solver.p
+    h = solver.settings.h if hasattr(solver, "settings") else solver.s.h
+    viscous_iterations = solver.viscous.iterations if hasattr(solver, "viscous") else solver.viscous_iterations
+    pressure_iterations = (solver.projection.iterations if hasattr(solver, "projection")
+                           else solver.pressure_iterations)
     work = (np.zeros(solver.n), np.zeros(solver.n), np.zeros(solver.n))
 
     fused = seconds_per_call(
-        lambda: fused_pass(P.x, P.y, solver.box, solver.nl.start, solver.nl.index, solver.s.h, *work), reps=30)
+        lambda: fused_pass(P.x, P.y, solver.box, solver.nl.start, solver.nl.index, h, *work), reps=30)
     density = seconds_per_call(
-        lambda: density_pass(P.x, P.y, solver.box, solver.nl.start, solver.nl.index, solver.s.h, work[0]), reps=30)
+        lambda: density_pass(P.x, P.y, solver.box, solver.nl.start, solver.nl.index, h, work[0]), reps=30)
     totals = solver.timer.totals
     total = sum(totals.values())
     shares = ", ".join(f"{k} {100 * v / total:.0f}%" for k, v in sorted(totals.items(), key=lambda kv: -kv[1])[:6])
     print(f"{Path(tree).name:>12s}  {viscous:8s} {threads} thread(s)  {solver.n:,d} particles  "
           f"{1e3 * per_step:7.1f} ms/step  fused pass {1e3 * fused:6.2f} ms ({per_step / fused:4.1f} passes)  "
           f"density pass {1e3 * density:6.2f} ms ({per_step / density:4.1f})  viscous iterations "
-          f"{solver.viscous_iterations}, pressure {solver.pressure_iterations}  [{shares}]", flush=True)
+          f"{viscous_iterations}, pressure {pressure_iterations}  [{shares}]", flush=True)
 
 
 def main(argv=None) -> int:

@@ -133,33 +133,32 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
     t0 = time.perf_counter()
     for _ in range(steps):
         solver.advance(solver.time_step())
-        iterations.append(solver.pressure_iterations)
+        iterations.append(solver.projection.iterations)
     wall = time.perf_counter() - t0
     per_step = wall / steps
     compile_s = max(0.0, first - per_step)
 
     # the two heaviest neighbour passes of the step: the pair-geometry pass (kernel gradient and Laplacian
     # factor of every listed pair, Eq. 15) and the viscous sum over the cached pairs (Eq. 14)
-    P = solver.p
+    P, F, V, R, settings = solver.particles, solver.fields, solver.viscous, solver.roles, solver.settings
     C = solver.pairs
     s, ix = solver.nl.start, solver.nl.index
 
     def geometry_pass():
-        C.fill(P.x, P.y, solver.box, s, ix, solver.s.h, solver.colour, solver.psi, solver.chat)
+        C.fill(P.x, P.y, solver.box, s, ix, settings.h, F.colour, F.psi, F.chat)
 
     def viscous_pass():
-        pc.viscous_force(P.x, P.y, solver.box, C.first, C.count, C.neighbour, C.dwr, solver.s.eta2, solver.vol,
-                         solver.a_tr, solver.mu, solver.s.mu_base, solver.s.viscous_form, solver.band_omega,
-                         solver.body_of, P.u, P.v, solver.wall_axis, solver.wall_plane,
-                         solver.s.beta_max, solver.visc_x, solver.visc_y)
+        pc.viscous_force(P.x, P.y, solver.box, C.first, C.count, C.neighbour, C.dwr, settings.eta2, F.vol, F.a_tr,
+                         F.mu, settings.mu_base, settings.viscous_form, V.band_omega, R.body_of, P.u, P.v,
+                         R.wall_axis, R.wall_plane, settings.beta_max, V.visc_x, V.visc_y)
 
     work = (np.zeros(n), np.zeros(n), np.zeros(n))
 
     def reference_pass():
-        fused_pass(P.x, P.y, solver.box, s, ix, solver.s.h, *work)
+        fused_pass(P.x, P.y, solver.box, s, ix, settings.h, *work)
 
     pass_s = seconds_per_call(reference_pass, reps=50)
-    density_s = seconds_per_call(lambda: density_pass(P.x, P.y, solver.box, s, ix, solver.s.h, work[0]), reps=50)
+    density_s = seconds_per_call(lambda: density_pass(P.x, P.y, solver.box, s, ix, settings.h, work[0]), reps=50)
     geometry_s = seconds_per_call(geometry_pass)
     viscous_s = seconds_per_call(viscous_pass)
     listed_pairs = solver.nl.pairs
@@ -184,7 +183,7 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
         "pair_interactions_per_s": support_pairs / viscous_s,
         "geometry_pairs_per_s": listed_pairs / geometry_s,
         "pressure_iterations_mean": float(np.mean(iterations)),
-        "pressure_preconditioner_setups": solver.pressure_solver.setups,
+        "pressure_preconditioner_setups": solver.projection.solver.setups,
         "neighbour_builds": solver.nl.builds,
         "compile_time_s": compile_s,
         "fused_pass_ms": 1e3 * pass_s,

@@ -12,7 +12,6 @@ import math
 import time
 from typing import Callable
 
-import numpy as np
 
 from .cases.builders import Setup, build
 from .config.models import CaseConfig
@@ -52,6 +51,8 @@ def describe_setup(config: CaseConfig, setup: Setup | None = None) -> dict:
 
 def _sample(record: RunRecord, solver: StepSolver, t: float, dt: float, sink: FrameSink) -> None:
     B = solver.bodies
+    snap = solver.snapshot()
+    solver.contact.start_window()
     record.time.append(t)
     record.body_x.append(B.ref_x.copy())
     record.body_y.append(B.ref_y.copy())
@@ -59,26 +60,22 @@ def _sample(record: RunRecord, solver: StepSolver, t: float, dt: float, sink: Fr
     record.body_v.append(B.v.copy())
     record.body_omega.append(B.omega.copy())
     record.body_theta.append(B.theta.copy())
-    record.body_fx.append(solver.body_fx.copy())
-    record.body_fy.append(solver.body_fy.copy())
-    record.body_torque.append(solver.body_torque.copy())
-    record.body_contact_fx.append(solver.contact_fx.copy())
-    record.body_contact_fy.append(solver.contact_fy.copy())
-    record.body_contact_torque.append(solver.contact_torque.copy())
-    solver.update_contact_geometry()
-    record.body_gap.append(np.where(np.isfinite(solver.body_gap_min), solver.body_gap_min, np.nan))
-    record.body_wall_gap.append(np.where(np.isfinite(solver.wall_gap_min), solver.wall_gap_min, np.nan))
-    solver.body_gap_min[:] = np.inf
-    solver.wall_gap_min[:] = np.inf
+    record.body_fx.append(snap.body_fx)
+    record.body_fy.append(snap.body_fy)
+    record.body_torque.append(snap.body_torque)
+    record.body_contact_fx.append(snap.contact_fx)
+    record.body_contact_fy.append(snap.contact_fy)
+    record.body_contact_torque.append(snap.contact_torque)
+    record.body_gap.append(snap.body_gap)
+    record.body_wall_gap.append(snap.body_wall_gap)
     record.dt.append(dt)
-    record.pressure_iterations.append(int(solver.pressure_iterations))
-    record.pressure_residual.append(float(solver.pressure_residual))
-    record.viscous_iterations.append(int(solver.viscous_iterations))
-    record.kinetic_energy.append(solver.kinetic_energy())
-    peak, mean = solver.divergence_max_mean()
-    record.max_divergence.append(peak)
-    record.mean_divergence.append(mean)
-    record.contact_steps.append(int(solver.contact_steps[0]))
+    record.pressure_iterations.append(snap.pressure_iterations)
+    record.pressure_residual.append(snap.pressure_residual)
+    record.viscous_iterations.append(snap.viscous_iterations)
+    record.kinetic_energy.append(snap.kinetic_energy)
+    record.max_divergence.append(snap.max_divergence)
+    record.mean_divergence.append(snap.mean_divergence)
+    record.contact_steps.append(snap.contact_steps)
     sink.sample(record)
 
 
@@ -125,7 +122,7 @@ class _Guarded(FrameSink):
 
 
 def _frame(record: RunRecord, solver: StepSolver, t: float, sink: FrameSink) -> None:
-    P = solver.p
+    P = solver.particles
     record.frame_time.append(t)
     sink.frame(record, P.x, P.y, P.u, P.v, solver.reported_pressure())
 
@@ -165,7 +162,7 @@ def run_simulation(
 
     setup = setup if setup is not None else build(config)
     solver = StepSolver(config, setup)
-    P = solver.p
+    P = solver.particles
     tcfg = config.time
     end = tcfg.end
     frames = config.output.particle_frames
@@ -190,7 +187,7 @@ def run_simulation(
                            particle_body=P.body.copy())
         record.attrs.update(config.dimensionless_groups())
         if setup.bodies.count:
-            record.attrs["body_volume_ratio"] = [float(r) for r in solver.body_volume_ratio]
+            record.attrs["body_volume_ratio"] = [float(r) for r in solver.fields.body_volume_ratio]
         t = 0.0
         step = 0
         sink.start(record)
@@ -297,7 +294,7 @@ def run_simulation(
                 last_report = now
                 elapsed = wall_before + now - wall0
                 progress(ProgressInfo(t, end, step, dt, P.count, elapsed, P.count * step / max(elapsed, 1e-12),
-                                      int(solver.pressure_iterations)))
+                                      int(solver.projection.iterations)))
             if checkpoint_every_s is not None and now - last_checkpoint >= checkpoint_every_s \
                     and sink.error is None and final_at is None:
                 checkpoint_now()
@@ -337,15 +334,15 @@ def run_simulation(
         record.attrs["final_checkpoint_time"] = final_at
     record.attrs.update({
         "neighbour_builds": solver.nl.builds,
-        "pressure_preconditioner_setups": solver.pressure_solver.setups,
-        "pressure_full_matrix_fallbacks": getattr(solver.pressure_solver, "full_matrix_fallbacks", 0),
+        "pressure_preconditioner_setups": solver.projection.solver.setups,
+        "pressure_full_matrix_fallbacks": getattr(solver.projection.solver, "full_matrix_fallbacks", 0),
         "final_time": t,
         **_thread_attributes(),
     })
     if progress is not None:
         elapsed = record.wall_time_s
         progress(ProgressInfo(t, end, step, dt, P.count, elapsed, P.count * step / max(elapsed, 1e-12),
-                              int(solver.pressure_iterations)))
+                              int(solver.projection.iterations)))
     return record
 
 

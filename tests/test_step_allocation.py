@@ -61,7 +61,7 @@ def test_the_pressure_set_up_runs_without_the_kernel_gradients(monkeypatch):
         tracemalloc.start()  # before the solver, so that its arrays are traced too
         try:
             solver = StepSolver(cfg, build(cfg))
-            solve = solver.pressure_solver.solve
+            solve = solver.projection.solver.solve
             peaks = []
 
             def traced_solve(*args):
@@ -70,13 +70,13 @@ def test_the_pressure_set_up_runs_without_the_kernel_gradients(monkeypatch):
                 peaks.append(tracemalloc.get_traced_memory()[1])
                 return out
 
-            solver.pressure_solver.solve = traced_solve
+            solver.projection.solver.solve = traced_solve
             solver.advance(solver.time_step())
         finally:
             tracemalloc.stop()
             monkeypatch.undo()
-        assert solver.pressure_solver.setups == 1
-        return peaks[0], solver.pairs.capacity, solver.p.u.copy(), solver.p.p.copy()
+        assert solver.projection.solver.setups == 1
+        return peaks[0], solver.pairs.capacity, solver.particles.u.copy(), solver.particles.p.copy()
 
     first_step(release=True)  # compiles every kernel of both paths outside the comparison
     held_peak, capacity, u_held, p_held = first_step(release=False)
@@ -94,6 +94,6 @@ def test_the_step_matrices_hold_values_only_and_the_pair_cache_the_support():
     C = solver.pairs
     assert C.nnz == C.pairs + solver.n <= C.capacity <= C.nnz + C.nnz // 8 + 16
     assert C.capacity < 0.9 * (solver.nl.pairs + solver.n)  # the skin's pairs are not held
-    G = solver._build_matrix(solver.kappa, solver.xs, solver.ys)
+    G = solver.fields.matrix(solver.projection.kappa, solver.positions.xs, solver.positions.ys)
     assert np.shares_memory(G.indices, C.neighbour) and np.shares_memory(G.indptr, C.indptr)
-    assert np.shares_memory(G.data, solver.mat_data)
+    assert np.shares_memory(G.data, solver.fields.mat_data)

@@ -36,8 +36,9 @@ from .atomic import atomic_path
 
 # 4 says whether the steps aimed at the end time (off_schedule) and the first CFL step; 3 may count frames
 # streamed to the run file; 1 stored the AMG hierarchy pickled and is refused
-FORMAT = 4
-READS = (2, 3, 4)  # a format-2 checkpoint holds all its frames: it resumes as one that streamed none
+FORMAT = 5
+READS = (2, 3, 4, 5)  # a format-2 checkpoint holds all its frames: it resumes as one that streamed none
+PARTICLES_KEY_SINCE = 5  # earlier formats name the particles' arrays "p.x", … instead of "particles.x", …
 # what a continued run may change (``isph run --resume CKPT --set time.end=T``): none of it changes the steps
 # up to the checkpoint's time, so the continued run is bitwise the run straight through. time.interval and
 # time.frame_interval are not among them: the steps land on the sample and frame times.
@@ -95,7 +96,7 @@ class Checkpoint:
     config_hash: str
     loop: LoopState
     record: RunRecord
-    arrays: dict  # "solver.x0", "p.x", "bodies.ref_x", "nl.index", ...
+    arrays: dict  # "solver.p_previous", "particles.x", "bodies.ref_x", "nl.index", ...
     solver_state: dict  # "pressure" / "viscous" -> dict of the linear solver's kept state
     scalars: dict  # solver and neighbour-list scalars (iteration counts, builds)
 
@@ -211,9 +212,6 @@ def config_of(checkpoint: "Checkpoint"):
     return CaseConfig.model_validate(yaml.safe_load(checkpoint.config_yaml))
 
 
-# the step solver's linear solvers, by checkpoint name
-_LINEAR = {"pressure": "pressure_solver", "viscous": "viscous_solver", "coupled": "coupled_solver"}
-
 
 def _record_arrays(record: RunRecord) -> dict[str, np.ndarray]:
     out = {"record.particle_phase": np.asarray(record.particle_phase),
@@ -280,8 +278,7 @@ def save_checkpoint(solver, t: float, step: int, record: RunRecord, path: str | 
         "config_hash": config_hash,
         "loop": loop_meta,
         "scalars": {
-            "solver": {k: v for k, v in vars(solver).items()
-                       if k in ("pressure_iterations", "pressure_residual", "viscous_iterations", "singular_count")},
+            "solver": solver.statistics(),
             "nl": {"builds": solver.nl.builds},
         },
         "record": {"body_names": list(record.body_names), "attrs": record.attrs, "status": record.status,
@@ -289,8 +286,8 @@ def save_checkpoint(solver, t: float, step: int, record: RunRecord, path: str | 
                    "phase_times_s": record.phase_times_s},
     }
     meta["linear"] = {}
-    for name, attr in _LINEAR.items():
-        scalars, state = getattr(solver, attr).checkpoint_state()
+    for name, linear_solver in solver.linear_solvers().items():
+        scalars, state = linear_solver.checkpoint_state()
         meta["linear"][name] = scalars
         for key, value in state.items():
             arrays[f"linear.{name}.{key}"] = value
@@ -330,6 +327,8 @@ def load_checkpoint(path: str | os.PathLike) -> Checkpoint:
     if meta.get("format") not in READS:
         raise CheckpointError(f"{path}: checkpoint format {meta.get('format')!r}, this version reads "
                               f"{', '.join(map(str, READS))}")
+    if meta["format"] < PARTICLES_KEY_SINCE:
+        arrays = {("particles." + k[2:] if k.startswith("p.") else k): v for k, v in arrays.items()}
     solvers = {}
     for name, scalars in meta.get("linear", {}).items():
         prefix = f"linear.{name}."
@@ -347,10 +346,11 @@ def restore_solver(solver, checkpoint: Checkpoint) -> None:
     Arrays are copied in place where shape and type agree (so that arrays shared between objects stay
     shared) and replaced otherwise (capacities that grew during the run).
     """
-    owners = {"solver": solver, **{name: getattr(solver, name) for name in solver.STATE_OWNERS}}
+    owners = {name: getattr(solver, name) for name in solver.STATE_OWNERS}
+    stage_of = solver.stage_arrays("STATE")
     for key, value in checkpoint.arrays.items():
         owner_name, _, attr = key.partition(".")
-        owner = owners.get(owner_name)
+        owner = stage_of.get(attr) if owner_name == "solver" else owners.get(owner_name)
         if owner is None:
             continue
         current = getattr(owner, attr, None)
@@ -358,14 +358,13 @@ def restore_solver(solver, checkpoint: Checkpoint) -> None:
             current[...] = value
         else:
             setattr(owner, attr, np.array(value))
-    for key, value in checkpoint.scalars.get("solver", {}).items():
-        setattr(solver, key, value)
+    solver.restore_statistics(checkpoint.scalars.get("solver", {}))
     solver.nl.builds = int(checkpoint.scalars.get("nl", {}).get("builds", solver.nl.builds))
-    for name, attr in _LINEAR.items():
+    for name, linear_solver in solver.linear_solvers().items():
         state = checkpoint.solver_state.get(name)
         if state is None:
             continue
-        getattr(solver, attr).restore_checkpoint_state(*state)
+        linear_solver.restore_checkpoint_state(*state)
     for phase, seconds in checkpoint.loop.timer_totals.items():
         solver.timer.totals[phase] = seconds
 

@@ -9,7 +9,7 @@ import pytest
 from isphcli.config.models import CaseConfig
 from isphcli.simulation import run_simulation
 from isphcli.sph import contact
-from isphcli.step import _step_acceleration
+from isphcli.step.settings import step_acceleration
 from tests.validation.runner import load
 
 OPEN_BOX = (0.0, 0.0, 100.0, 100.0, False, False)
@@ -214,13 +214,13 @@ def test_keep_apart_conserves_the_pairs_momentum_and_holds_every_constraint():
 
 def test_body_force_limit_uses_the_acceleration_that_acts():
     cfg = load("sdd", numerics__resolution=8)
-    assert _step_acceleration(cfg, 0.0, -1.0, True) == pytest.approx(1.0 - 1.0 / 1.25)
+    assert step_acceleration(cfg, 0.0, -1.0, True) == pytest.approx(1.0 - 1.0 / 1.25)
     full = CaseConfig.model_validate({**cfg.model_dump(mode="json"), "numerics": {
         **cfg.numerics.model_dump(mode="json"), "body_force_limit": "full"}})
-    assert _step_acceleration(full, 0.0, -1.0, True) == 1.0
+    assert step_acceleration(full, 0.0, -1.0, True) == 1.0
     # along a periodic axis there is no hydrostatic pressure to take out: the fluid feels all of g
     chan = load("poiseuille")
-    assert _step_acceleration(chan, *chan.physics.gravity, True) == pytest.approx(math.hypot(*chan.physics.gravity))
+    assert step_acceleration(chan, *chan.physics.gravity, True) == pytest.approx(math.hypot(*chan.physics.gravity))
 
 
 @pytest.mark.parametrize("model", ["repulsion", "lubrication", "none"])

@@ -25,11 +25,11 @@ def _viscous_torque(form, ratio, omega=0.8):
     P.v[:] = omega * (P.x - 3.0)
     solver = StepSolver(cfg, setup)
     solver.nl.update(P.x, P.y)
-    solver.update_band_rotation(P.x, P.y)
-    solver.refresh_fields(P.x, P.y, with_viscous_force=True)
+    solver.viscous.update_band_rotation(P.x, P.y)
+    solver.fields.refresh(P.x, P.y, viscous_force=solver.viscous.explicit_force())
     disc = P.phase == SOLID
-    fx = solver.vol[disc] * solver.visc_x[disc]
-    fy = solver.vol[disc] * solver.visc_y[disc]
+    fx = solver.fields.vol[disc] * solver.viscous.visc_x[disc]
+    fy = solver.fields.vol[disc] * solver.viscous.visc_y[disc]
     return float(np.sum((P.x[disc] - 3.0) * fy - (P.y[disc] - 3.0) * fx)) / cfg.physics.reynolds
 
 
@@ -64,9 +64,9 @@ def _two_disc_forces(form, ratio, omega=0.8, centre=(3.0, 3.0)):
     P.v[:] = omega * (P.x - cx)
     solver = StepSolver(cfg, setup)
     solver.nl.update(P.x, P.y)
-    solver.update_band_rotation(P.x, P.y)
-    solver.refresh_fields(P.x, P.y, with_viscous_force=True)
-    return solver.visc_x.copy(), solver.visc_y.copy(), P.phase == SOLID
+    solver.viscous.update_band_rotation(P.x, P.y)
+    solver.fields.refresh(P.x, P.y, viscous_force=solver.viscous.explicit_force())
+    return solver.viscous.visc_x.copy(), solver.viscous.visc_y.copy(), P.phase == SOLID
 
 
 def test_two_discs_turning_with_the_fluid_between_them_feel_no_excess_viscosity():

@@ -102,7 +102,7 @@ def _solver(case, resolution, **overrides):
 def _disc_masses(resolution, body_mass):
     solver = _solver("sdd", resolution, numerics__body_mass=body_mass)
     b = solver.bodies
-    return solver, solver.mass[b.particles[b.start[0]:b.start[1]]]
+    return solver, solver.fields.mass[b.particles[b.start[0]:b.start[1]]]
 
 
 def test_geometric_body_mass_gives_the_disc_the_mass_of_its_shape():
@@ -147,9 +147,10 @@ def test_uniform_body_mass_is_the_shape_s_mass_spread_evenly_wherever_the_body_m
                                   "center": [2.0, 24.0 + lift / 8], "angle": 45.0}])
         b = solver.bodies
         idx = b.particles[b.start[0]:b.start[1]]
-        m = solver.mass[idx]
-        centre = (np.sum(m * solver.p.offset_x[idx]) / m.sum(), np.sum(m * solver.p.offset_y[idx]) / m.sum())
-        return m, centre, solver.body_inertia[0], b.area[0]
+        m = solver.fields.mass[idx]
+        P = solver.particles
+        centre = (np.sum(m * P.offset_x[idx]) / m.sum(), np.sum(m * P.offset_y[idx]) / m.sum())
+        return m, centre, solver.fields.body_inertia[0], b.area[0]
 
     m0, c0, i0, area = ellipse("uniform", 0.0)
     m1, c1, i1, _ = ellipse("uniform", 0.25)

@@ -34,13 +34,13 @@ def _measure(aspect: float, resolution: float, fill: str, angle: float = 0.0) ->
     solver = StepSolver(config, setup)
     p, B = setup.particles, setup.bodies
     on = B.particles[B.start[0]:B.start[1]]
-    vol = solver.mass / p.rest_density
+    vol = solver.fields.mass / p.rest_density
     a, b = config.bodies[0].semi_axes
     r2 = (p.x[on] - 1.5) ** 2 + (p.y[on] - 1.5) ** 2
-    bulk = ((p.phase == FLUID) & (np.hypot(p.x - 1.5, p.y - 1.5) > a + solver.s.support)
-            & (np.minimum.reduce([p.x, 3 - p.x, p.y, 3 - p.y]) > solver.s.support))
+    bulk = ((p.phase == FLUID) & (np.hypot(p.x - 1.5, p.y - 1.5) > a + solver.settings.support)
+            & (np.minimum.reduce([p.x, 3 - p.x, p.y, 3 - p.y]) > solver.settings.support))
     psi_f = np.median(1.0 / vol[bulk])
-    return {"volume": solver.body_volume_ratio[0],
+    return {"volume": solver.fields.body_volume_ratio[0],
             "inertia": np.sum(vol[on] * r2) / (math.pi * a * b * (a * a + b * b) / 4),
             "psi_mean": np.mean(1.0 / vol[on]) / psi_f, "psi_spread": np.std(1.0 / vol[on]) / psi_f}
 

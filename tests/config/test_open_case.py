@@ -61,8 +61,8 @@ def test_the_step_gives_the_mean_and_the_max_of_one_divergence_pass():
     solver = StepSolver(cfg, build(cfg))
     solver.advance(solver.time_step())
     peak, mean = solver.divergence_max_mean()
-    fluid = np.abs(solver.div[solver.p.phase == FLUID])
-    assert peak == float(fluid.max()) == solver.max_divergence()
+    fluid = np.abs(solver.projection.div[solver.particles.phase == FLUID])
+    assert peak == float(fluid.max()) == solver.divergence_max_mean()[0]
     assert mean == float(fluid.mean()) and 0 < mean < peak
 
 

@@ -1,5 +1,5 @@
-"""The explicit restart state of the step solver (``StepSolver.STATE_ARRAYS``, ``restart_state``): every array the
-solver holds is classified, and the checkpoint writes exactly the restart state (bitwise sufficiency is shown
+"""The explicit restart state of the step (each stage's ``STATE``, ``StepSolver.restart_state``): every array a
+stage holds is classified, and the checkpoint writes exactly the restart state (bitwise sufficiency is shown
 by tests/studies/test_restart.py)."""
 
 from __future__ import annotations
@@ -11,13 +11,16 @@ from isphcli.simulation import build_setup, run_simulation
 from isphcli.step import StepSolver
 from tests.validation.runner import load
 
-# overwritten in every step (or time-step choice, or sample) before they are read
+# overwritten in every step (or time-step choice, or sample) before they are read, by stage
 WORK_ARRAYS = {
-    "xs", "ys", "us", "vs", "psi", "chat", "vol", "a_tr", "a_inv", "singular",
-    "rho_star", "psi_star", "kappa", "visc_x", "visc_y", "div", "rhs", "gpx", "gpy", "shift_x", "shift_y", "gx_eff",
-    "gy_eff", "rhs_u", "rhs_v", "body_fx", "body_fy", "body_torque", "new_u", "new_v", "new_omega", "pair_gaps",
-    "pair_geom", "wall_gaps", "wall_geom", "body_phi", "contact_fx", "contact_fy", "contact_torque", "mat_data",
-    "p_increment", "div_rhs", "band_omega", "end_pair_gaps", "end_pair_geom", "end_wall_gaps", "end_wall_geom",
+    "roles": set(),
+    "fields": {"psi", "chat", "vol", "a_tr", "a_inv", "singular", "gx_eff", "gy_eff", "mat_data"},
+    "positions": {"xs", "ys", "shift_x", "shift_y"},
+    "viscous": {"us", "vs", "visc_x", "visc_y", "rhs_u", "rhs_v", "band_omega"},
+    "projection": {"div", "rhs", "gpx", "gpy", "psi_star", "rho_star", "kappa", "div_rhs", "p_increment"},
+    "rigid": {"body_fx", "body_fy", "body_torque", "new_u", "new_v", "new_omega"},
+    "contact": {"pair_gaps", "pair_geom", "wall_gaps", "wall_geom", "body_phi", "contact_fx", "contact_fy",
+                "contact_torque", "end_pair_gaps", "end_pair_geom", "end_wall_gaps", "end_wall_geom"},
 }
 
 
@@ -26,20 +29,23 @@ def _solver():
     return StepSolver(cfg, build_setup(cfg))
 
 
-def test_every_solver_array_is_state_set_up_or_work():
+def test_every_stage_array_is_state_set_up_or_work():
     solver = _solver()
-    arrays = {k for k, v in vars(solver).items() if isinstance(v, np.ndarray)}
-    state, setup = set(StepSolver.STATE_ARRAYS), set(StepSolver.SETUP_ARRAYS)
-    assert not (state & setup) and not (state & WORK_ARRAYS) and not (setup & WORK_ARRAYS)
-    unclassified = arrays - state - setup - WORK_ARRAYS
-    assert not unclassified, f"classify these solver arrays in StepSolver.STATE_ARRAYS or SETUP_ARRAYS: {unclassified}"
-    assert not (state | setup) - arrays  # no stale names
+    assert set(WORK_ARRAYS) == set(StepSolver.STAGES)
+    for name in StepSolver.STAGES:
+        stage = getattr(solver, name)
+        arrays = {k for k, v in vars(stage).items() if isinstance(v, np.ndarray)}
+        state, setup, work = set(stage.STATE), set(stage.SETUP), WORK_ARRAYS[name]
+        assert not (state & setup) and not (state & work) and not (setup & work), name
+        unclassified = arrays - state - setup - work
+        assert not unclassified, f"classify these arrays of the {name} stage in its STATE or SETUP: {unclassified}"
+        assert not (state | setup) - arrays, name  # no stale names
 
 
 def test_set_up_arrays_are_rebuilt_identically_from_the_config():
     a, b = _solver(), _solver()
-    for name in StepSolver.SETUP_ARRAYS:
-        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    for name, stage in a.stage_arrays("SETUP").items():
+        assert np.array_equal(getattr(stage, name), getattr(b.stage_arrays("SETUP")[name], name)), name
 
 
 def test_the_checkpoint_holds_the_restart_state_and_nothing_else_of_the_solver(tmp_path):

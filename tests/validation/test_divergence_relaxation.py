@@ -28,7 +28,7 @@ def _divergent_mode_left(tau: float | None, dt: float, steps: int, eps: float = 
     cfg = load("taylor_green", numerics__resolution=20, numerics__divergence_relaxation=tau, numerics__shifting=0.0,
                physics__reynolds=1e6)
     solver = StepSolver(cfg, build_setup(cfg))
-    p, k = solver.p, 2.0 * np.pi
+    p, k = solver.particles, 2.0 * np.pi
     p.u[:] = eps * np.sin(k * p.x)
     p.v[:] = 0.0
     for _ in range(steps):

@@ -83,16 +83,16 @@ def _sdd_solver(**overrides):
 
 def _predictor(solver, dt, implicit, theta=1.0):
     """u* of one predictor from the solver's present state (which ``predict`` leaves as it is)."""
-    settings = solver.s
-    solver.s = dataclasses.replace(settings, implicit=implicit, viscous_theta=theta)
+    settings = solver.settings
+    solver.use_settings(dataclasses.replace(settings, implicit=implicit, viscous_theta=theta))
     # each system with its own stiff-block factors: the solver keeps them across steps, and a block of another
     # θ and Δt would leave the comparison at the solve's tolerance instead of round-off
-    solver.coupled_solver.refresh_preconditioner()
+    solver.viscous.coupled_solver.refresh_preconditioner()
     try:
         solver.predict(dt)
     finally:
-        solver.s = settings
-    return solver.us.copy(), solver.vs.copy()
+        solver.use_settings(settings)
+    return solver.viscous.us.copy(), solver.viscous.vs.copy()
 
 
 @pytest.mark.parametrize("form, motion", [("stress", "free"), ("laplacian", "free"), ("stress", "fixed"),
@@ -106,7 +106,7 @@ def test_implicit_system_at_theta_zero_is_the_explicit_predictor(form, motion):
     held = dict(bodies__0__motion="fixed", bodies__0__velocity=[0.0, -0.1], bodies__0__angular_velocity=0.3) \
         if motion == "fixed" else {}
     solver = _sdd_solver(numerics__viscous_form=form, **held)
-    u0, v0 = solver.p.u.copy(), solver.p.v.copy()
+    u0, v0 = solver.particles.u.copy(), solver.particles.v.copy()
     dt = 1e-3
     ue, ve = _predictor(solver, dt, implicit=False)
     ui, vi = _predictor(solver, dt, implicit=True, theta=0.0)
@@ -167,6 +167,7 @@ def test_the_viscous_warm_start_saves_iterations_and_not_accuracy(monkeypatch):
     iterations, and the same motion to the solve's tolerance (1e-8)."""
     from isphcli.simulation import build_setup
     from isphcli.step import StepSolver
+    from isphcli.step.viscous import ViscousPredictor
 
     cfg = load("sdd", numerics__resolution=8, numerics__viscosity_ratio=100, numerics__viscous="implicit",
                output__particle_frames=False)
@@ -176,15 +177,15 @@ def test_the_viscous_warm_start_saves_iterations_and_not_accuracy(monkeypatch):
         iterations = []
         for _ in range(30):
             solver.advance(solver.time_step())
-            iterations.append(solver.viscous_iterations)
+            iterations.append(solver.viscous.iterations)
         return solver, np.mean(iterations[10:])
 
     warm, warm_iterations = run_steps()
     with monkeypatch.context() as m:
-        m.setattr(StepSolver, "_viscous_warm_start", lambda self, dt: (self.us.fill(0.0), self.vs.fill(0.0)))
+        m.setattr(ViscousPredictor, "_warm_start", lambda self, dt: (self.us.fill(0.0), self.vs.fill(0.0)))
         cold, cold_iterations = run_steps()
     B, C = warm.bodies, cold.bodies
-    speed = np.hypot(cold.p.u, cold.p.v).max()
+    speed = np.hypot(cold.particles.u, cold.particles.v).max()
     print("iterations per step, warm / from uⁿ:", warm_iterations, cold_iterations, "body v", B.v[0], C.v[0])
     assert warm_iterations < 0.85 * cold_iterations
     assert abs(B.v[0] - C.v[0]) < 1e-7 * abs(C.v[0]) and abs(B.ref_y[0] - C.ref_y[0]) < 1e-9

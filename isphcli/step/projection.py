@@ -1,0 +1,118 @@
+"""Stage 4, the pressure projection: the number density and density after the predictor (Eqs. 22, 23), the
+pressure Poisson equation (Eq. 24) and the velocity correction (Eq. 25), in total or incremental form
+(docs/method.md, Pressure projection, Divergence relaxation)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..sph import integration as integ
+from ..sph import pair_cache as pc
+from ..sph import properties
+from ..sph.linear import Scratch, SolverDidNotConverge, SymmetricSolver
+from .errors import SimulationUnstable
+from .fields import ParticleFields
+from .timer import PhaseTimer
+
+
+class PressureProjection:
+    """pⁿ⁺¹ (or its increment) and the corrected velocity uⁿ⁺¹ written into the particles."""
+
+    SETUP = ()
+    STATE = ("p_previous",)  # pⁿ⁻¹: the linear extrapolation that warm-starts the solve
+
+    def __init__(self, fields: ParticleFields, numerics, scratch: Scratch):
+        self.fields = fields
+        self.settings = s = fields.settings
+        n = fields.count
+        self.div, self.rhs, self.gpx, self.gpy = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
+        self.psi_star, self.rho_star, self.kappa = np.zeros(n), np.zeros(n), np.zeros(n)
+        # only the options that use them hold these (8 bytes per particle each)
+        self.div_rhs = np.zeros(n) if s.divergence_relaxation > 0.0 else np.zeros(0)
+        self.p_increment = np.zeros(n if s.incremental_pressure else 0)
+        self.p_previous = np.zeros(n)
+        self.solver = SymmetricSolver(numerics.pressure_solver.value, numerics.pressure_tolerance,
+                                      numerics.pressure_max_iterations, singular=True, name="pressure",
+                                      scratch=scratch)
+        self.iterations = 0
+        self.residual = 0.0
+
+    def add_old_pressure_gradient(self, px, py) -> None:
+        """The incremental projection's predictor carries −∇pⁿ/ρ (Eq. 13 for ∇pⁿ), added to the body force."""
+        F, P = self.fields, self.fields.particles
+        C = F.pairs
+        pc.gradient(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, P.p, self.gpx, self.gpy)
+        integ.add_pressure_acceleration(self.gpx, self.gpy, F.rho, P.phase, F.gx_eff, F.gy_eff)
+
+    def assemble(self, px, py, us, vs, u_old, v_old, dt: float):
+        """Eqs. (22), (23) and the matrix and right side of Eq. (24) for the predicted velocity us, vs."""
+        F, P, s = self.fields, self.fields.particles, self.settings
+        C = F.pairs
+        relaxed = s.divergence_relaxation > dt
+        if relaxed:  # ∇·uⁿ too, for the relaxed right side (``_divergence_to_remove``), in the same pass
+            pc.divergence_of_two(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, us, vs,
+                                 u_old, v_old, self.div, self.div_rhs)
+        else:
+            pc.divergence(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, us, vs, self.div)
+        integ.update_number_density(F.psi, self.div, dt, self.psi_star)
+        properties.density(F.mass, self.psi_star, P.rest_density, F.chat, s.rho_solid, s.rho_fluid, s.scheme,
+                           s.blend_density, self.rho_star)
+        np.divide(1.0, self.rho_star, out=self.kappa)
+        matrix = F.matrix(self.kappa, px, py)
+        integ.pressure_rhs(self._divergence_to_remove(dt) if relaxed else self.div, F.vol, F.a_tr, dt, self.rhs)
+        return matrix
+
+    def _divergence_to_remove(self, dt):
+        """With a relaxation time τ > Δt, the right side of Eq. (24): ∇·u* − (1 − Δt/τ) ∇·uⁿ, the step's own change
+        in full and the divergence uⁿ already has at the rate 1/τ (docs/method.md, Divergence relaxation), from
+        ``div`` and the ∇·uⁿ that ``divergence_of_two`` left in ``div_rhs``."""
+        tau = self.settings.divergence_relaxation
+        np.multiply(self.div_rhs, dt / tau - 1.0, out=self.div_rhs)
+        self.div_rhs += self.div
+        return self.div_rhs
+
+    def solve(self, matrix, px, py):
+        """Eq. (24), warm-started from the linear extrapolation 2pⁿ − pⁿ⁻¹ of the last two pressures (the
+        increment's from pⁿ − pⁿ⁻¹, the last increment). Returns the solved field (p or its increment)."""
+        F, P = self.fields, self.fields.particles
+        incremental = self.settings.incremental_pressure
+        unknown = self.p_increment if incremental else P.p
+        if incremental:
+            np.subtract(P.p, self.p_previous, out=unknown)
+            self.p_previous[:] = P.p
+        else:
+            np.multiply(P.p, 2.0, out=self.gpx)
+            self.gpx -= self.p_previous
+            self.p_previous[:] = P.p
+            P.p[:] = self.gpx
+        # the hierarchy's set-up is the step's memory peak; W'/r is not needed during it and costs less to recompute
+        # than to hold (docs/method.md, Memory)
+        setting_up = self.solver.sets_up_for(matrix)
+        if setting_up:
+            F.pairs.release_kernel_gradients()
+        try:
+            self.iterations, self.residual = self.solver.solve(matrix, self.rhs, unknown)
+        except SolverDidNotConverge as exc:
+            raise SimulationUnstable(str(exc)) from None
+        finally:
+            if setting_up:
+                F.pairs.restore_kernel_gradients(px, py, F.box, self.settings.h)
+        if incremental:
+            P.p += unknown
+        return unknown
+
+    def correct(self, px, py, unknown, u_free, v_free, dt: float) -> None:
+        """Eq. (25): uⁿ⁺¹ = u* − Δt ∇p/ρ*, into the particles' velocities."""
+        F, P = self.fields, self.fields.particles
+        C = F.pairs
+        pc.gradient(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, unknown, self.gpx, self.gpy)
+        integ.correct_velocity(u_free, v_free, self.gpx, self.gpy, self.rho_star, P.phase, dt, P.u, P.v)
+
+    def project(self, px, py, us, vs, u_old, v_old, u_free, v_free, dt: float, timer: PhaseTimer) -> None:
+        """Eqs. (22) to (25) in order."""
+        timer.start("pressure_assembly")
+        matrix = self.assemble(px, py, us, vs, u_old, v_old, dt)
+        timer.start("pressure_solve")
+        unknown = self.solve(matrix, px, py)
+        timer.start("correction")
+        self.correct(px, py, unknown, u_free, v_free, dt)

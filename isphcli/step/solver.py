@@ -1,0 +1,260 @@
+"""One ISPH time step as the paper's sequence of stages (Eqs. 18 to 26), over preallocated structure-of-arrays
+data: the momentum equation (Eq. 2) by a viscous predictor and a pressure projection that enforces Eq. (1).
+
+``advance(dt)`` runs, in order: shifting at rⁿ (Eq. 20) and the predicted positions (Eq. 19), the fields there
+(Eqs. 6, 17, 7, 8, 23), the viscous predictor (Eq. 21), the pressure projection (Eqs. 22 to 25), the rigid update
+with near contact (Eqs. 9 to 12), the positions (Eq. 26) and the checks. Each stage owns its buffers and declares
+its restart state (``STATE``) and what it rebuilds from the config (``SETUP``); the step's restart state is their
+union. The only allocations in a step are the sparse-matrix wrappers and the Krylov solver's vectors.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..cases.builders import Setup
+from ..config.models import CaseConfig
+from ..particles import FLUID, WALL
+from ..sph import integration as integ
+from ..sph import operators as op
+from ..sph.linear import Scratch
+from .checks import check_stability
+from .fields import ParticleFields, ParticleRoles
+from .near_contact import NearContact
+from .projection import PressureProjection
+from .rigid_update import RigidUpdate
+from .settings import StepSettings
+from .shifting import PredictedPositions
+from .timer import PhaseTimer
+from .viscous import ViscousPredictor
+
+
+def limit_blas_threads() -> None:
+    """Keep BLAS single-threaded: the step's parallelism is numba's (see isphcli/__init__.py)."""
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(1, user_api="blas")
+
+
+@dataclass(frozen=True)
+class StepSnapshot:
+    """What a sample records of the step, copied: the bodies' hydrodynamic and contact forces, the smallest gaps
+    since the sample window started, the solvers' statistics, the kinetic energy and the divergence."""
+
+    body_fx: np.ndarray
+    body_fy: np.ndarray
+    body_torque: np.ndarray
+    contact_fx: np.ndarray
+    contact_fy: np.ndarray
+    contact_torque: np.ndarray
+    body_gap: np.ndarray
+    body_wall_gap: np.ndarray
+    pressure_iterations: int
+    pressure_residual: float
+    viscous_iterations: int
+    kinetic_energy: float
+    max_divergence: float
+    mean_divergence: float
+    contact_steps: int
+
+
+class StepSolver:
+    """The stages of one step, composed in order."""
+
+    STAGES = ("roles", "fields", "positions", "viscous", "projection", "rigid", "contact")
+    # the particles, the bodies and the neighbour list are restart state as a whole
+    STATE_OWNERS = ("particles", "bodies", "nl")
+
+    def __init__(self, config: CaseConfig, setup: Setup):
+        limit_blas_threads()
+        self.config = config
+        self.settings = settings = StepSettings.from_config(config)
+        self.particles = setup.particles
+        self.bodies = setup.bodies
+        self.box = setup.box.as_tuple()
+        self.fluid_bounds = setup.fluid_bounds
+        self.n = self.particles.count
+        self.box_geometry = setup.box
+        scratch = Scratch()  # the viscous and pressure solves run one after the other: one set of work vectors
+        self.roles = ParticleRoles(setup)
+        self.fields = ParticleFields(settings, setup, self.roles)
+        self.positions = PredictedPositions(self.fields, self.roles)
+        self.viscous = ViscousPredictor(self.fields, self.roles, config.numerics, scratch)
+        self.projection = PressureProjection(self.fields, config.numerics, scratch)
+        self.rigid = RigidUpdate(self.fields, self.roles, setup.box)
+        self.contact = NearContact(self.fields, setup.walls)
+        self.nl = self.fields.neighbours
+        self.pairs = self.fields.pairs
+        self.timer = PhaseTimer()
+
+    # -- restart state ----------------------------------------------------------------------------
+    def stage_arrays(self, kind: str) -> dict[str, object]:
+        """Each array name of ``kind`` ('STATE' or 'SETUP') with the stage that holds it."""
+        owners = {}
+        for name in self.STAGES:
+            stage = getattr(self, name)
+            for array in getattr(stage, kind):
+                if array in owners:
+                    raise ValueError(f"two stages declare {kind} array {array!r}")
+                owners[array] = stage
+        return owners
+
+    def restart_state(self) -> dict[str, np.ndarray]:
+        """The arrays of a restart, named ``owner.attribute``: ``solver.NAME`` for a stage's declared state
+        (``solver.p_previous``), and every array of the particles, the bodies and the neighbour list."""
+        out = {f"solver.{name}": getattr(stage, name) for name, stage in self.stage_arrays("STATE").items()}
+        for owner_name in self.STATE_OWNERS:
+            owner = getattr(self, owner_name)
+            items = vars(owner).items() if not hasattr(owner, "__dataclass_fields__") else (
+                (f, getattr(owner, f)) for f in owner.__dataclass_fields__)
+            out.update({f"{owner_name}.{k}": v for k, v in items if isinstance(v, np.ndarray)})
+        return out
+
+    def use_settings(self, settings: StepSettings) -> None:
+        """Every stage steps with ``settings`` from now on (a test compares two predictors from one state)."""
+        self.settings = settings
+        for name in self.STAGES:
+            stage = getattr(self, name)
+            if hasattr(stage, "settings"):
+                stage.settings = settings
+
+    def linear_solvers(self) -> dict[str, object]:
+        """The linear solvers whose state a restart keeps, by name."""
+        return {"pressure": self.projection.solver, "viscous": self.viscous.solver,
+                "coupled": self.viscous.coupled_solver}
+
+    def statistics(self) -> dict[str, float]:
+        """The last step's solver statistics (a restart keeps them for the first sample after it)."""
+        return {"pressure_iterations": int(self.projection.iterations),
+                "pressure_residual": float(self.projection.residual),
+                "viscous_iterations": int(self.viscous.iterations)}
+
+    def restore_statistics(self, values: dict) -> None:
+        self.projection.iterations = int(values.get("pressure_iterations", 0))
+        self.projection.residual = float(values.get("pressure_residual", 0.0))
+        self.viscous.iterations = int(values.get("viscous_iterations", 0))
+
+    # -- time step --------------------------------------------------------------------------------
+    def time_step(self) -> float:
+        """Δt = ξ min(h/|u|_max, ρ_min h² Re/μ_max, √(h/|g|)) (Eq. 18), with the repulsion's limit near contact;
+        the viscous limit is dropped in implicit mode (where nothing else limits the step, the fluid's own viscous
+        limit with μ_f stands in)."""
+        s, F = self.settings, self.fields
+        limits = []
+        umax = integ.max_speed(self.particles.u, self.particles.v)
+        if umax > 0:
+            limits.append(s.h / umax)
+        if s.g_step > 0:
+            limits.append(math.sqrt(s.h / s.g_step))
+        for stage_limit in (self.contact.step_limit(), self.viscous.step_limit()):
+            if stage_limit is not None:
+                limits.append(stage_limit)
+        if not limits:
+            # nothing moves and nothing drives (a fluid at rest without body force): the implicit step is
+            # limited by the fluid's own diffusion time, not by the body's penalty viscosity
+            limits.append(float(F.rho.min()) * s.h * s.h * s.reynolds / s.mu_fluid)
+        dt = s.cfl * min(limits)
+        if s.dt_max is not None:
+            dt = min(dt, s.dt_max)
+        return dt
+
+    def predict(self, dt: float):
+        """The step up to the viscous predictor (Eqs. 20, 19, 6, 17, 7, 8, 23, 21): u* in ``viscous.us``, ``vs``;
+        the particles' rⁿ, uⁿ are left as they are. Returns the positions where the step's operators are evaluated.
+        Split from ``advance`` so that the two predictors can be compared from one state."""
+        s, T, P, F = self.settings, self.timer, self.particles, self.fields
+        self.viscous.begin(dt)
+        T.start("neighbours")
+        F.neighbours.update(P.x, P.y)
+        T.start("shifting")
+        self.positions.shift(dt)
+        self.positions.predict(dt)
+        px, py = (self.positions.xs, self.positions.ys) if s.use_predicted else (P.x, P.y)
+        if s.viscous_form == op.VISCOUS_BODY_RELATIVE:
+            self.viscous.update_band_rotation(px, py, dt if s.use_predicted else 0.0)
+        T.start("neighbours")
+        counted = F.neighbours.update(px, py, support_count=F.pairs.count)
+        T.start("properties")
+        F.refresh(px, py, viscous_force=self.viscous.explicit_force(), counted=counted)
+        F.body_force()
+        if s.incremental_pressure:
+            self.projection.add_old_pressure_gradient(px, py)
+        T.start("predictor")
+        self.viscous.predict(px, py, dt)
+        return px, py
+
+    def advance(self, dt: float) -> None:
+        """One step of Δt = ``dt`` from rⁿ, uⁿ, pⁿ to rⁿ⁺¹, uⁿ⁺¹, pⁿ⁺¹."""
+        P, B, T, V = self.particles, self.bodies, self.timer, self.viscous
+        px, py = self.predict(dt)
+        if B.count:
+            ref_x, ref_y = self.rigid.reference_points(dt)
+            self.rigid.impose_held(px, py, ref_x, ref_y, V.us, V.vs)
+        self.projection.project(px, py, V.us, V.vs, V.u_old, V.v_old, V.u_free, V.v_free, dt, T)
+        T.start("rigid")
+        if B.count:
+            self.rigid.force_and_torque(px, py, ref_x, ref_y, V.u_old, V.v_old, dt)
+            touching = self.contact.repel(dt, P.u, P.v)
+            self.rigid.project(px, py, ref_x, ref_y, self.projection.rho_star)
+            touching |= self.contact.constrain(dt, self.rigid.new_u, self.rigid.new_v, self.rigid.new_omega)
+            if touching:
+                self.contact.contact_steps[0] += 1
+        T.start("positions")
+        integ.final_positions(P.x, P.y, V.u_old, V.v_old, P.u, P.v, self.positions.shift_x, self.positions.shift_y,
+                              P.phase, dt, self.box)
+        if B.count:
+            self.rigid.move_bodies(dt)
+        T.start("checks")
+        check_stability(self.fields, self.fluid_bounds, self.box_geometry)
+        self.contact.check_no_overlap()
+        T.stop()
+
+    # -- diagnostics ------------------------------------------------------------------------------
+    def reported_pressure(self) -> np.ndarray:
+        """Total pressure: with the reduced gravity form the hydrostatic part ρ_f g·(r − r_top) is added back."""
+        s, P = self.settings, self.particles
+        x0, x1, y0, y1 = self.fluid_bounds
+        out = P.p.copy()
+        if s.reduce_x and s.gx != 0.0:
+            out += s.rho_fluid * s.gx * (P.x - (x1 if s.gx < 0 else x0))
+        if s.reduce_y and s.gy != 0.0:
+            out += s.rho_fluid * s.gy * (P.y - (y1 if s.gy < 0 else y0))
+        return out
+
+    def kinetic_energy(self) -> float:
+        P = self.particles
+        moving = P.phase != WALL
+        return float(0.5 * np.sum(self.fields.mass[moving] * (P.u[moving] ** 2 + P.v[moving] ** 2)))
+
+    def divergence_max_mean(self) -> tuple[float, float]:
+        """The largest and the mean |∇·u| over the fluid particles at rⁿ⁺¹, from one divergence pass. The
+        neighbour list is brought up to date at rⁿ⁺¹, as the next step's first stage does at the same positions:
+        the step's results do not depend on whether a sample was taken."""
+        P, F = self.particles, self.fields
+        F.neighbours.update(P.x, P.y)
+        div = self.projection.div  # work array of the projection, rewritten before its next read
+        op.divergence(P.x, P.y, self.box, F.neighbours.start, F.neighbours.index, self.settings.h, F.vol, F.a_inv,
+                      P.u, P.v, div)
+        fluid = P.phase == FLUID
+        if not fluid.any():
+            return 0.0, 0.0
+        magnitude = np.abs(div[fluid])
+        return float(np.max(magnitude)), float(np.mean(magnitude))
+
+    def snapshot(self) -> StepSnapshot:
+        """The diagnostics of the last step, copied; the gap minima include the present gaps. Leaves the step's
+        state as it was (the running gap minima too: ``contact.start_window`` starts a new window)."""
+        C, R = self.contact, self.rigid
+        body_gap, wall_gap = C.window_minima()
+        peak, mean = self.divergence_max_mean()
+        return StepSnapshot(
+            body_fx=R.body_fx.copy(), body_fy=R.body_fy.copy(), body_torque=R.body_torque.copy(),
+            contact_fx=C.contact_fx.copy(), contact_fy=C.contact_fy.copy(), contact_torque=C.contact_torque.copy(),
+            body_gap=np.where(np.isfinite(body_gap), body_gap, np.nan),
+            body_wall_gap=np.where(np.isfinite(wall_gap), wall_gap, np.nan),
+            pressure_iterations=int(self.projection.iterations), pressure_residual=float(self.projection.residual),
+            viscous_iterations=int(self.viscous.iterations), kinetic_energy=self.kinetic_energy(),
+            max_divergence=peak, mean_divergence=mean, contact_steps=int(C.contact_steps[0]))

@@ -1,0 +1,24 @@
+"""The wall time of each phase of the step (the benchmarks' and the run file's phase shares)."""
+
+from __future__ import annotations
+
+import time
+from collections import defaultdict
+
+
+class PhaseTimer:
+    def __init__(self):
+        self.totals = defaultdict(float)
+        self._t = None
+        self._name = None
+
+    def start(self, name):
+        now = time.perf_counter()
+        if self._name is not None:
+            self.totals[self._name] += now - self._t
+        self._name = name
+        self._t = now
+
+    def stop(self):
+        self.start(None)
+        self._name = None
