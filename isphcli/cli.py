@@ -440,7 +440,8 @@ def sweep(
 
 @app.command()
 def report(
-    paths: List[str] = typer.Argument(..., metavar="PATH...", help="run files, study files or sweep directories"),
+    paths: Optional[List[str]] = typer.Argument(None, metavar="PATH...",
+                                                help="run files, study files or sweep directories"),
     csv_path: Optional[str] = typer.Option(None, "--csv", metavar="FILE",
                                            help="write the table as CSV (its directory is created)"),
     plots: Optional[str] = typer.Option(None, "--plots", metavar="DIR", help="write the figures as PNG into DIR"),
@@ -454,11 +455,20 @@ def report(
         help="a quantity for the table, its observed order in a resolution or CFL study, and its figures: "
              "x_c, y_c, u_c, v_c, omega, theta, f_x, f_y, torque, or a series name (body_omega, body_gap, "
              "kinetic_energy, ...); repeat for more (default orders: y_c, v_c; omega, theta of a rotating body)"),
+    page: Optional[str] = typer.Option(None, "--page", metavar="PAGE.md",
+                                       help="rewrite the generated tables of a results page (docs/results.md) from "
+                                            "the stored report tables they name (studies/results/); no PATH"),
+    check: bool = typer.Option(False, "--check", help="with --page: only compare; exit 1 if a table differs"),
 ) -> None:
     """Tables and figures from run or study files (never runs anything); the table also goes to standard output."""
     from .studies import report as rep
     from .studies.published import REFERENCES
 
+    if page is not None or check:
+        _report_page(page, check, paths)
+    if not paths:
+        raise _fail(ConfigError("PATH...", "", "no run file, study file or sweep directory given",
+                                hint="isph report RUN.nc..., or isph report --page docs/results.md"))
     try:
         if reference is not None and reference not in REFERENCES:
             raise ConfigError("--reference", "", f"{reference!r} is not a known reference",
@@ -515,6 +525,30 @@ def report(
                               f"cannot be written: {exc.strerror or exc}") from None
     except ConfigError as exc:
         raise _fail(exc) from None
+
+
+def _report_page(page: str | None, check: bool, paths) -> None:
+    """``isph report --page PAGE [--check]``: the generated tables of a results page, from the stored report tables
+    (paths relative to the repository holding the page, the parent of its docs/ directory)."""
+    from .studies import results_page
+
+    if page is None:
+        raise _fail(ConfigError("--check", "", "needs --page", hint="isph report --page docs/results.md --check"))
+    if paths:
+        raise _fail(ConfigError("--page", "", "takes no PATH", hint="isph report --page docs/results.md"))
+    path = Path(page).resolve()
+    root = path.parent.parent if path.parent.name == "docs" else path.parent
+    try:
+        changed = results_page.update_page(path, root, check=check)
+    except results_page.PageError as exc:
+        raise _fail(ConfigError(page, "", str(exc))) from None
+    if check and changed:
+        print(f"isph report: {page}: generated table(s) {', '.join(changed)} differ from the stored runs; "
+              f"regenerate with: isph report --page {page}", file=sys.stderr)
+        raise typer.Exit(EXIT_FAILED)
+    verb = "up to date" if not changed else f"rewrote {', '.join(changed)}"
+    print(f"isph report: {page}: {verb}", file=sys.stderr)
+    raise typer.Exit(EXIT_DONE)
 
 
 @app.command()
