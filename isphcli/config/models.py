@@ -15,9 +15,9 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from ..sph.kernels import QUINTIC_SUPPORT
 from .clearance import body_problems
 
-SUPPORT_RADIUS_IN_H = 3.0  # quintic spline support, docs/method.md, Kernel and h
 
 
 def _field(default, description: str, unit: str = "1", **kw):
@@ -223,21 +223,24 @@ class Contact(_Strict):
         "particles do not resolve",
     )
     range: float | None = _field(
-        None, "surface gap ζ below which the repulsion acts; default 1.5 Δx", "L", gt=0,
+        None, "surface gap ζ below which the repulsion acts; unset: 1.5 Δx (resolved when the config is read)", "L",
+        gt=0,
     )
     particle_stiffness: float = _field(
         0.0, "repulsion coefficient c/ε_P between two bodies: the force at zero gap", "ρ_f U² L", ge=0,
     )
     wall_stiffness: float | None = _field(
         None, "repulsion coefficient c/ε_W between a body and a wall (at zero mirror gap); default 2 × "
-        "particle_stiffness (ε_W = ε_P/2, Glowinski et al. 2001)", "ρ_f U² L", ge=0,
+        "particle_stiffness (ε_W = ε_P/2, Glowinski et al. 2001), resolved when the config is read", "ρ_f U² L", ge=0,
     )
     lubrication_cutoff: float | None = _field(
         None, "surface gap h_c below which the unresolved lubrication force acts (model 'lubrication'); default "
-        "Δx, the gap below which no fluid particle fits between the surfaces", "L", gt=0,
+        "Δx, the gap below which no fluid particle fits between the surfaces (resolved when the config is read)",
+        "L", gt=0,
     )
     lubrication_min_gap: float | None = _field(
-        None, "gap below which the lubrication force stops growing (a roughness); default 0.01 Δx", "L", gt=0,
+        None, "gap below which the lubrication force stops growing (a roughness); default 0.01 Δx (resolved when "
+        "the config is read)", "L", gt=0,
     )
     no_overlap: bool = _field(
         True, "keep surfaces at least `no_overlap_gap` apart, with every contact model ('none' included): where "
@@ -248,7 +251,7 @@ class Contact(_Strict):
     )
     no_overlap_gap: float | None = _field(
         None, "smallest surface gap that `no_overlap` keeps between two bodies and between a body and a wall; "
-        "default 0.01 Δx", "L", gt=0,
+        "default 0.01 Δx (resolved when the config is read)", "L", gt=0,
     )
 
     @model_validator(mode="after")
@@ -421,7 +424,7 @@ class Numerics(_Strict):
     def layers(self) -> int:
         if self.wall_layers is not None:
             return self.wall_layers
-        return int(math.ceil(SUPPORT_RADIUS_IN_H * self.h_ratio - 1e-9))
+        return int(math.ceil(QUINTIC_SUPPORT * self.h_ratio - 1e-9))
 
 
 class Time(_Strict):
@@ -481,6 +484,24 @@ class CaseConfig(_Strict):
         return self
 
     @model_validator(mode="after")
+    def _contact_defaults_resolved(self):
+        """The contact lengths and the wall stiffness that default to multiples of Δx (or of the particle
+        stiffness) take their values here, once: the resolved config that the run file stores carries every
+        value the step uses."""
+        c, dx = self.contact, self.numerics.dx
+        if c.range is None:
+            c.range = 1.5 * dx
+        if c.wall_stiffness is None:
+            c.wall_stiffness = 2.0 * c.particle_stiffness
+        if c.lubrication_cutoff is None:
+            c.lubrication_cutoff = dx
+        if c.lubrication_min_gap is None:
+            c.lubrication_min_gap = 0.01 * dx
+        if c.no_overlap_gap is None:
+            c.no_overlap_gap = 0.01 * dx
+        return self
+
+    @model_validator(mode="after")
     def _geometry_is_consistent(self):
         n = self.numerics
         dx = n.dx
@@ -490,7 +511,7 @@ class CaseConfig(_Strict):
                 raise ValueError(
                     f"domain.{axis} × numerics.resolution = {cells:.6g} must be a whole number of particles"
                 )
-        reach = SUPPORT_RADIUS_IN_H * n.h * (1.0 + n.neighbor_skin / SUPPORT_RADIUS_IN_H)
+        reach = QUINTIC_SUPPORT * n.h * (1.0 + n.neighbor_skin / QUINTIC_SUPPORT)
         for axis, length, periodic in (
             ("width", self.domain.width, self.domain.periodic_x),
             ("height", self.domain.height, self.domain.periodic_y),

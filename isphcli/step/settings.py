@@ -107,12 +107,11 @@ class StepSettings:
             stress_form=num.viscous_form is ViscousForm.stress, viscous_form=VISCOUS_FORMS[num.viscous_form],
             mu_base=min(1.0, num.viscosity_ratio),
             g_step=step_acceleration(config, gx, gy, reduced),
-            contact_model=CONTACT_MODELS[contact.model], contact_range=contact.range or 1.5 * num.dx,
+            contact_model=CONTACT_MODELS[contact.model], contact_range=contact.range,
             particle_stiffness=contact.particle_stiffness,
-            wall_stiffness=(contact.wall_stiffness if contact.wall_stiffness is not None
-                            else 2.0 * contact.particle_stiffness),
-            lubrication_cutoff=contact.lubrication_cutoff or num.dx,
-            lubrication_min_gap=contact.lubrication_min_gap or 0.01 * num.dx,
-            no_overlap_gap=(contact.no_overlap_gap or 0.01 * num.dx) if contact.no_overlap else 0.0,
+            wall_stiffness=contact.wall_stiffness,
+            lubrication_cutoff=contact.lubrication_cutoff,
+            lubrication_min_gap=contact.lubrication_min_gap,
+            no_overlap_gap=contact.no_overlap_gap if contact.no_overlap else 0.0,
             beta_max=num.wall_extrapolation_limit, max_speed=num.max_speed,
             by_moment=num.laplacian_normalisation is LaplacianNormalisation.second_moment)
