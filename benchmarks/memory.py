@@ -106,7 +106,7 @@ def main(argv=None) -> int:
     numba.set_num_threads(args.threads)
     from isphcli.cases.builders import build
     from isphcli.config.models import CaseConfig
-    from isphcli.sph import linear, multigrid
+    from isphcli.solvers import amg_cg, multigrid
     from isphcli.step import StepSolver
 
     raw = yaml.safe_load((ROOT / "configs" / "sdd.yaml").read_text())
@@ -118,7 +118,7 @@ def main(argv=None) -> int:
     trace = PhaseTrace(n)
     trace.mark("set-up")
     trace.wrap(solver, "_implicit_predictor", "viscous predictor")
-    trace.wrap(linear.SymmetricSolver, "amg_hierarchy", "AMG set-up (pyamg)")
+    trace.wrap(amg_cg.AmgCG, "amg_hierarchy", "AMG set-up (pyamg)")
     multigrid_init = multigrid.VCycle.__init__
 
     def vcycle_init(self, hierarchy):

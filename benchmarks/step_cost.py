@@ -216,7 +216,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if args.jacobi_steps is None:  # a run's checkpoint is timed with the run's own solvers
         args.jacobi_steps = 10 if args.viscous == "explicit" and args.checkpoint is None else 0
-    runs = [("cg", args.steps)]
+    runs = [("amg_cg", args.steps)]
     if args.jacobi_steps > 0:
         runs.append(("jacobi", args.jacobi_steps))
     for name, steps in runs:

@@ -30,8 +30,9 @@ from .sph import pair_cache as pc
 from .sph import contact, properties, rigid, shifting
 from .sph import integration as integ
 from .sph.kernels import QUINTIC_SUPPORT, lattice_number_density
-from .sph.linear import CoupledStiffBlockCG, Scratch, SolverDidNotConverge, StiffBlockPairCG, SymmetricSolver
 from .sph.neighbors import NeighborList
+from .solvers.base import Scratch, SolverDidNotConverge
+from .solvers.factory import build_pressure_solver, build_viscous_solver
 
 
 class SimulationUnstable(RuntimeError):
@@ -270,21 +271,9 @@ class StepSolver:
         self.mat_data = np.zeros(0)  # the values of the matrices over the pair cache (its indices and row pointers)
 
         scratch = Scratch()  # the viscous and pressure solves run one after the other: one set of work vectors
-        self.pressure_solver = SymmetricSolver(num.pressure_solver.value, num.pressure_tolerance,
-                                               num.pressure_max_iterations, singular=True, name="pressure",
-                                               scratch=scratch)
-        # measured on the SDD at D/Δx = 10: the diagonal preconditioner needs 14–15 iterations at
-        # λ_μ = 100 and 1000 against 8 for AMG, but no set-up and a cheaper iteration (15–30 ms against 52)
-        if num.viscous_preconditioner == "stiff_block":
-            self.viscous_solver = StiffBlockPairCG(num.viscous_tolerance, num.viscous_max_iterations,
-                                                   name="implicit viscous", scratch=scratch)
-        else:
-            self.viscous_solver = SymmetricSolver(
-                "diagonal_cg" if num.viscous_preconditioner == "diagonal" else "cg", num.viscous_tolerance,
-                num.viscous_max_iterations, singular=False, name="implicit viscous", scratch=scratch)
-        self.coupled_solver = CoupledStiffBlockCG(num.viscous_tolerance, num.viscous_max_iterations,
-                                                  name="implicit viscous (coupled)",
-                                                  stiff=num.viscous_preconditioner == "stiff_block", scratch=scratch)
+        self.pressure_solver = build_pressure_solver(num, scratch)
+        self.viscous_solver = build_viscous_solver(num, scratch, coupled=False)  # None unless used
+        self.coupled_solver = build_viscous_solver(num, scratch, coupled=True)
         self.timer = PhaseTimer()
         self.pressure_iterations = 0
         self.pressure_residual = 0.0
@@ -508,7 +497,7 @@ class StepSolver:
         if setting_up:
             C.release_kernel_gradients()
         try:
-            self.pressure_iterations, self.pressure_residual = self.pressure_solver.solve(G, self.rhs, unknown)
+            self.pressure_iterations, self.pressure_residual = self.pressure_solver.solve(G, (self.rhs,), (unknown,))
         except SolverDidNotConverge as exc:
             raise SimulationUnstable(str(exc)) from None
         finally:
@@ -604,10 +593,10 @@ class StepSolver:
         self.vs += P.v
         try:
             if coupled:
-                iterations, _ = self.coupled_solver.solve_pair(G, (K.indptr, K.indices, K.xx, K.xy, K.yy),
-                                                               self.rhs_u, self.rhs_v, self.us, self.vs)
+                iterations, _ = self.coupled_solver.solve(G, (self.rhs_u, self.rhs_v), (self.us, self.vs),
+                                                          (K.indptr, K.indices, K.xx, K.xy, K.yy))
             else:
-                iterations, _ = self.viscous_solver.solve_pair(G, self.rhs_u, self.rhs_v, self.us, self.vs)
+                iterations, _ = self.viscous_solver.solve(G, (self.rhs_u, self.rhs_v), (self.us, self.vs))
         except SolverDidNotConverge as exc:
             raise SimulationUnstable(str(exc)) from None
         self.viscous_iterations = iterations

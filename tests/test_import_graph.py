@@ -1,6 +1,7 @@
 """The package's import graph: no cycle, and the layers in one direction (cli → studies → simulation →
-step → sph), counting imports inside functions as well as those at the top of a module. Also: the
-benchmarks do not import from tests/, and the command line loads the solver in one place.
+step → solvers → sph), counting imports inside functions as well as those at the top of a module. Also: the
+linear solvers take nothing from the configs but their enums, the benchmarks do not import from tests/, and
+the command line loads the solver in one place.
 
 ``python tests/test_import_graph.py`` prints the graph.
 """
@@ -17,8 +18,8 @@ PACKAGE = REPO / "isphcli"
 # Rank of each layer: a module may import only from its own rank or below. Modules outside these layers
 # (config, output, cases, record, particles, progress, analytic) are support modules: they may import
 # each other and sph, never a layer above sph.
-LAYERS = [("isphcli.cli", 5), ("isphcli.studies", 4), ("isphcli.simulation", 3), ("isphcli.step", 2),
-          ("isphcli.sph", 1)]
+LAYERS = [("isphcli.cli", 6), ("isphcli.studies", 5), ("isphcli.simulation", 4), ("isphcli.step", 3),
+          ("isphcli.solvers", 2), ("isphcli.sph", 1)]
 
 
 def module_name(path: Path) -> str:
@@ -106,7 +107,8 @@ def test_imports_go_down_the_layers():
                 continue
             if (r is None and t > 1) or (r is not None and t > r):
                 wrong.append(f"{module} -> {target}")
-    assert not wrong, "imports against the direction cli → studies → simulation → step → sph: " + ", ".join(wrong)
+    assert not wrong, ("imports against the direction cli → studies → simulation → step → solvers → sph: "
+                       + ", ".join(wrong))
 
 
 def test_the_kernels_know_nothing_of_configs_files_or_the_command_line():
@@ -114,6 +116,27 @@ def test_the_kernels_know_nothing_of_configs_files_or_the_command_line():
     outside = {f"{m} -> {t}" for m, ts in graph.items() if rank(m) == 1 for t in ts
                if rank(t) != 1 and t not in ("isphcli", "isphcli.particles")}
     assert not outside, ", ".join(sorted(outside))
+
+
+def test_the_solvers_take_only_enums_from_the_configs():
+    """The linear solvers are chosen by the config's enums; they read no other part of the config models (a
+    solver is built from the values the factory passes it)."""
+    import enum
+    import importlib
+
+    graph = import_graph()
+    outside = {f"{m} -> {t}" for m, ts in graph.items() if rank(m) == 2 for t in ts
+               if rank(t) not in (1, 2) and t not in ("isphcli", "isphcli.config", "isphcli.config.models")}
+    assert not outside, ", ".join(sorted(outside))
+    models = importlib.import_module("isphcli.config.models")
+    not_enums = []
+    for path in sorted((PACKAGE / "solvers").rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and (node.module or "").endswith("config.models"):
+                not_enums += [f"{path.name}: {a.name}" for a in node.names
+                              if not (isinstance(getattr(models, a.name, None), type)
+                                      and issubclass(getattr(models, a.name), enum.Enum))]
+    assert not not_enums, not_enums
 
 
 def test_the_import_graph_sees_imports_inside_functions():

@@ -46,8 +46,19 @@ class Scheme(str, Enum):
 
 
 class PressureSolver(str, Enum):
-    cg = "cg"
+    amg_cg = "amg_cg"
     jacobi = "jacobi"
+
+    @classmethod
+    def _missing_(cls, value):
+        # configs stored before the values said what they are (run files, studies) still load
+        return {"cg": cls.amg_cg}.get(value)
+
+
+class ViscousPreconditioner(str, Enum):
+    stiff_block = "stiff_block"
+    diagonal = "diagonal"
+    amg = "amg"
 
 
 class ViscousIntegration(str, Enum):
@@ -278,8 +289,9 @@ class Numerics(_Strict):
         "positions at which the operators of Eqs. 21, 22, 23, 24, 25 are evaluated: the predicted r* (Eq. 19) or r^n",
     )
     pressure_solver: PressureSolver = _field(
-        PressureSolver.cg,
-        "'cg': conjugate gradients preconditioned by smoothed-aggregation AMG; 'jacobi': the paper's Jacobi iteration",
+        PressureSolver.amg_cg,
+        "'amg_cg': conjugate gradients preconditioned by smoothed-aggregation AMG ('cg', its earlier name, is read "
+        "as amg_cg); 'jacobi': the paper's Jacobi iteration",
     )
     pressure_projection: PressureProjection = _field(
         PressureProjection.total,
@@ -306,8 +318,8 @@ class Numerics(_Strict):
     viscous: ViscousIntegration = _field(
         ViscousIntegration.explicit, "viscous predictor (Eq. 21): explicit (the paper's) or implicit backward Euler"
     )
-    viscous_preconditioner: Literal["stiff_block", "diagonal", "amg"] = _field(
-        "stiff_block",
+    viscous_preconditioner: ViscousPreconditioner = _field(
+        ViscousPreconditioner.stiff_block,
         "preconditioner of the conjugate gradients of the implicit viscous solve: stiff_block (exact sparse LU "
         "of the rows dominated by their viscous coupling, the solid and its band, and the diagonal elsewhere; "
         "both components in one pass), the diagonal alone, or smoothed-aggregation AMG",
@@ -401,7 +413,7 @@ class Numerics(_Strict):
     @model_validator(mode="after")
     def _coupled_viscous_solve_is_available(self):
         if (self.viscous_form is not ViscousForm.laplacian and self.viscous is ViscousIntegration.implicit
-                and self.viscous_preconditioner == "amg" and self.viscosity_ratio != 1.0):
+                and self.viscous_preconditioner is ViscousPreconditioner.amg and self.viscosity_ratio != 1.0):
             raise ValueError(
                 f"numerics.viscous_preconditioner: 'amg' does not solve the coupled system of "
                 f"numerics.viscous_form '{self.viscous_form.value}' with a viscosity contrast; allowed values: "

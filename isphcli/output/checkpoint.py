@@ -211,7 +211,7 @@ def config_of(checkpoint: "Checkpoint"):
     return CaseConfig.model_validate(yaml.safe_load(checkpoint.config_yaml))
 
 
-# the step solver's linear solvers, by checkpoint name
+# the step solver's linear solvers, by checkpoint name (an attribute is None where the config does not use that solver)
 _LINEAR = {"pressure": "pressure_solver", "viscous": "viscous_solver", "coupled": "coupled_solver"}
 
 
@@ -290,6 +290,8 @@ def save_checkpoint(solver, t: float, step: int, record: RunRecord, path: str | 
     }
     meta["linear"] = {}
     for name, attr in _LINEAR.items():
+        if getattr(solver, attr) is None:
+            continue
         scalars, state = getattr(solver, attr).checkpoint_state()
         meta["linear"][name] = scalars
         for key, value in state.items():
@@ -363,8 +365,8 @@ def restore_solver(solver, checkpoint: Checkpoint) -> None:
     solver.nl.builds = int(checkpoint.scalars.get("nl", {}).get("builds", solver.nl.builds))
     for name, attr in _LINEAR.items():
         state = checkpoint.solver_state.get(name)
-        if state is None:
-            continue
+        if state is None or getattr(solver, attr) is None:
+            continue  # (a checkpoint of an earlier version holds the state of every solver, used or not)
         getattr(solver, attr).restore_checkpoint_state(*state)
     for phase, seconds in checkpoint.loop.timer_totals.items():
         solver.timer.totals[phase] = seconds

@@ -8,8 +8,11 @@ Gauss–Seidel before and backward Gauss–Seidel after the coarse correction, a
 coarsest level: one V-cycle from a zero start. Forward-then-backward Gauss–Seidel keeps the cycle a
 symmetric positive (semi-)definite operator, as conjugate gradients need. The whole cycle is serial: the
 smoothers are sequential by nature, and the residuals and transfers are too short for a parallel region
-to pay (measured on the 2-core machine with another run beside it: 10.7 ms per cycle in parallel,
-5.8 ms serial), so the result does not depend on the thread count.
+to pay (docs/results.md, Linear solvers), so the result does not depend on the thread count.
+
+The kernel takes the flat hierarchy as one tuple, ``VCycle.arrays()``: the level matrices A, the prolongators P
+and the restrictions R, each as (data, indices, indptr, row0), then the level sizes, each level's start in the
+vectors of all levels, and the coarsest level's pseudo-inverse; and its work vectors as ``VCycle.work()``.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ from numba import njit
 
 # Index arrays are unsigned (uint32) and global: column indices point into the vector of all levels
 # together and row pointers into the data of all levels together. An unsigned index spares numba the
-# negative-index (wrap-around) test on every entry, which made these loops twice as slow as scipy's.
+# negative-index (wrap-around) test on every entry, which would make these loops twice as slow as scipy's.
 
 
 @njit(cache=True)
@@ -64,9 +67,16 @@ def _transfer(data, indices, indptr, row0, dst0, n_rows, src, dst, accumulate):
 
 
 @njit(cache=True)
-def v_cycle(a_data, a_indices, a_indptr, a_row0, p_data, p_indices, p_indptr, p_row0,
-            r_data, r_indices, r_indptr, r_row0, sizes, vec0, coarse_inverse, rhs, x, b, res, out):
-    """out = one V-cycle applied to rhs (zero start); x, b, res are work vectors of all levels together."""
+def v_cycle(hierarchy, work, rhs, out):
+    """out = one V-cycle applied to rhs (zero start); ``hierarchy`` is ``VCycle.arrays()``, ``work`` its
+    ``VCycle.work()`` (x, b, res: vectors of all levels together)."""
+    a_data, a_indices, a_indptr, a_row0 = hierarchy[0]
+    p_data, p_indices, p_indptr, p_row0 = hierarchy[1]
+    r_data, r_indices, r_indptr, r_row0 = hierarchy[2]
+    sizes = hierarchy[3]
+    vec0 = hierarchy[4]
+    coarse_inverse = hierarchy[5]
+    x, b, res = work
     levels = sizes.shape[0]
     n0 = sizes[0]
     for i in range(n0):
@@ -135,7 +145,7 @@ def _flatten(levels, name, column_offsets):
 
 class VCycle:
     """``apply(r, out)``: the V-cycle of a pyamg hierarchy (Gauss–Seidel forward/backward smoothing and a
-    pseudo-inverse coarse solve, as built by ``SymmetricSolver``), allocation-free after construction. It consumes
+    pseudo-inverse coarse solve, as built by ``amg_cg.AmgCG``), allocation-free after construction. It consumes
     the hierarchy: each level's matrices are released as they are copied."""
 
     def __init__(self, hierarchy):
@@ -178,13 +188,15 @@ class VCycle:
         cycle._res = np.zeros(total)
         return cycle
 
-    def kernel_arguments(self) -> tuple:
-        """``v_cycle``'s arguments without rhs and out: the flat hierarchy, then its three work vectors
-        (for compiled callers such as the conjugate gradients of ``linear.SymmetricSolver``)."""
-        return (*self._a, *self._p, *self._r, self.sizes, self.vec0, self.coarse_inverse,
-                self._x, self._b, self._res)
+    def arrays(self) -> tuple:
+        """The flat hierarchy, ``v_cycle``'s first argument (for compiled callers such as ``amg_cg``'s conjugate
+        gradients)."""
+        return self._a, self._p, self._r, self.sizes, self.vec0, self.coarse_inverse
+
+    def work(self) -> tuple:
+        """The cycle's work vectors, ``v_cycle``'s second argument."""
+        return self._x, self._b, self._res
 
     def apply(self, rhs: np.ndarray, out: np.ndarray) -> np.ndarray:
-        v_cycle(*self._a, *self._p, *self._r, self.sizes, self.vec0, self.coarse_inverse, rhs,
-                self._x, self._b, self._res, out)
+        v_cycle(self.arrays(), self.work(), rhs, out)
         return out

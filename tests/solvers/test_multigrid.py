@@ -5,26 +5,18 @@ import pyamg
 import pytest
 import scipy.sparse as sp
 
-from isphcli.sph.linear import SymmetricSolver
-from isphcli.sph.multigrid import VCycle
+from isphcli.solvers.amg_cg import AmgCG, filtered_matrix
+from isphcli.solvers.multigrid import VCycle
+
+from .matrices import graph_laplacian
 
 
-def _graph_laplacian(n):
-    """Neumann 5-point Laplacian on an n × n grid with random positive edge weights (singular)."""
-    rng = np.random.default_rng(3)
-    idx = np.arange(n * n).reshape(n, n)
-    rows = np.concatenate([idx[:, :-1].ravel(), idx[:-1, :].ravel()])
-    cols = np.concatenate([idx[:, 1:].ravel(), idx[1:, :].ravel()])
-    w = rng.uniform(0.5, 2.0, rows.size)
-    W = sp.coo_matrix((w, (rows, cols)), shape=(n * n, n * n))
-    W = (W + W.T).tocsr()
-    return (sp.diags(np.asarray(W.sum(axis=1)).ravel()) - W).tocsr()
 
 
 @pytest.mark.parametrize("n", [6, 60])  # one level (below max_coarse) and a four-level hierarchy
 def test_compiled_v_cycle_equals_pyamg_and_is_symmetric(n):
-    A = _graph_laplacian(n)
-    solver = SymmetricSolver("cg", 1e-8, 500, singular=True, name="test")
+    A = graph_laplacian(n)
+    solver = AmgCG("test", 1e-8, 500, singular=True)
     hierarchy = solver.amg_hierarchy(A)
     rng = np.random.default_rng(0)
     u, v = rng.standard_normal((2, n * n))
@@ -46,9 +38,9 @@ def test_compiled_v_cycle_equals_pyamg_and_is_symmetric(n):
 def test_pressure_solve_with_the_compiled_cycle_converges_like_pyamg():
     A = pyamg.gallery.poisson((80, 80), format="csr")
     b = np.random.default_rng(1).standard_normal(A.shape[0])
-    solver = SymmetricSolver("cg", 1e-10, 200, singular=False, name="test")
+    solver = AmgCG("test", 1e-10, 200, singular=False)
     x = np.zeros_like(b)
-    its, rel = solver.solve(A, b, x)
+    its, rel = solver.solve(A, (b,), (x,))
     assert rel <= 1e-10 and np.linalg.norm(b - A @ x) <= 1e-10 * np.linalg.norm(b)
     ml = solver.amg_hierarchy(A)  # the hierarchy its solve used (built again: it keeps only the compiled cycle)
     residuals = []
@@ -57,9 +49,7 @@ def test_pressure_solve_with_the_compiled_cycle_converges_like_pyamg():
 
 
 def test_filtered_copy_is_symmetric_whatever_the_order_of_a_rows_entries():
-    from isphcli.sph.linear import filtered_matrix
-
-    A = _graph_laplacian(12)  # canonical CSR: the diagonal sits between its row's neighbours
+    A = graph_laplacian(12)  # canonical CSR: the diagonal sits between its row's neighbours
     F = sp.csr_matrix(filtered_matrix(A.data, A.indices, A.indptr, 0.5), shape=A.shape)
     assert abs(F - F.T).max() == 0.0
     assert np.abs(np.asarray(F.sum(axis=1))).max() < 1e-12  # dropped entries lumped into the diagonal

@@ -1,0 +1,218 @@
+"""Conjugate gradients preconditioned by one V-cycle of smoothed-aggregation AMG (pyamg's hierarchy, applied by
+``multigrid.v_cycle``): the pressure solver of the step (Eq. 24) and a choice for the implicit viscous one.
+
+The hierarchy is kept across steps and rebuilt only when the iteration count has grown, since the matrix changes
+little from one step to the next and a slightly stale preconditioner is still a symmetric positive definite one.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.sparse as sp
+from numba import njit
+
+from .base import FieldByFieldSolver, Scratch
+from .kernels import csr_matvec, csr_tuple, dot
+from .multigrid import VCycle, v_cycle
+
+
+@njit(cache=True)
+def filtered_matrix(data, indices, indptr, theta):
+    """Sparser copy of a symmetric matrix with non-positive off-diagonals, for building the AMG hierarchy:
+    off-diagonal a_ij is kept when |a_ij| ≥ θ √(m_i m_j), m_i the largest off-diagonal magnitude of row i
+    (a symmetric criterion), and a dropped entry is added to the diagonal so that row sums (zero for a
+    graph Laplacian) are preserved. The diagonal becomes the first entry of each row."""
+    n = indptr.shape[0] - 1
+    rowmax = np.zeros(n)
+    for i in range(n):
+        m = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            if indices[k] != i:
+                m = max(m, abs(data[k]))
+        rowmax[i] = m
+    counts = np.zeros(n + 1, np.int64)
+    for i in range(n):
+        c = 1
+        for k in range(indptr[i], indptr[i + 1]):
+            j = indices[k]
+            if j != i and abs(data[k]) >= theta * math.sqrt(rowmax[i] * rowmax[j]):
+                c += 1
+        counts[i + 1] = counts[i] + c
+    out_data = np.empty(counts[n])
+    out_indices = np.empty(counts[n], np.int32)
+    for i in range(n):
+        w = counts[i]
+        out_indices[w] = i
+        diag = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            if indices[k] == i:
+                diag += data[k]
+        w += 1
+        for k in range(indptr[i], indptr[i + 1]):
+            j = indices[k]
+            if j == i:
+                continue
+            if abs(data[k]) >= theta * math.sqrt(rowmax[i] * rowmax[j]):
+                out_data[w] = data[k]
+                out_indices[w] = j
+                w += 1
+            else:
+                diag += data[k]
+        out_data[counts[i]] = diag
+    return out_data, out_indices, counts.astype(np.int32)
+
+
+@njit(cache=True)
+def amg_pcg(matrix, b, x, work, tol, bnorm, max_iter, hierarchy, cycle_work):
+    """Conjugate gradients on ``matrix`` (data, indices, indptr) preconditioned by one AMG V-cycle (``hierarchy``
+    and ``cycle_work`` as ``v_cycle`` takes them), in one compiled call; ``work`` is (r, z, p, q). Returns
+    (iterations, relative residual ‖b − A x‖/‖b‖ recomputed at the end)."""
+    data, indices, indptr = matrix
+    r, z, p, q = work
+    n = b.shape[0]
+    csr_matvec(data, indices, indptr, x, q)
+    for i in range(n):
+        r[i] = b[i] - q[i]
+    rel = math.sqrt(dot(r, r)) / bnorm
+    it = 0
+    if rel > tol:
+        v_cycle(hierarchy, cycle_work, r, z)
+        for i in range(n):
+            p[i] = z[i]
+        rz = dot(r, z)
+        while rel > tol and it < max_iter:
+            csr_matvec(data, indices, indptr, p, q)
+            pq = dot(p, q)
+            if not pq > 0.0:
+                break
+            alpha = rz / pq
+            for i in range(n):
+                x[i] += alpha * p[i]
+                r[i] -= alpha * q[i]
+            it += 1
+            rel = math.sqrt(dot(r, r)) / bnorm
+            if not rel > tol:
+                break
+            v_cycle(hierarchy, cycle_work, r, z)
+            rz_new = dot(r, z)
+            beta = rz_new / rz
+            rz = rz_new
+            for i in range(n):
+                p[i] = z[i] + beta * p[i]
+    csr_matvec(data, indices, indptr, x, q)
+    for i in range(n):
+        r[i] = b[i] - q[i]
+    return it, math.sqrt(dot(r, r)) / bnorm
+
+
+class AmgCG(FieldByFieldSolver):
+    """AMG-preconditioned conjugate gradients with a kept hierarchy, warm-started, one field at a time."""
+
+    def __init__(self, name: str, tol: float, max_iter: int, singular: bool, filter_theta: float = 0.2,
+                 scratch: Scratch | None = None):
+        super().__init__(name, tol, max_iter, singular, scratch)
+        self.filter_theta = filter_theta
+        self._cycle = None  # the kept AMG hierarchy as a compiled V-cycle (multigrid.VCycle)
+        self._iterations_after_setup = None
+        self.full_matrix_fallbacks = 0
+
+    def checkpoint_state(self) -> tuple[dict, dict]:
+        """The counters and the kept AMG hierarchy as the V-cycle's flat arrays (no Python objects, so a
+        checkpoint holds no pickle)."""
+        scalars, _ = super().checkpoint_state()
+        scalars.update(iterations_after_setup=self._iterations_after_setup,
+                       full_matrix_fallbacks=self.full_matrix_fallbacks)
+        return scalars, (self._cycle.state_arrays() if self._cycle is not None else {})
+
+    def restore_checkpoint_state(self, scalars: dict, arrays: dict) -> None:
+        super().restore_checkpoint_state(scalars, arrays)
+        self._cycle = VCycle.from_state_arrays(arrays) if arrays else None
+        self._iterations_after_setup = scalars["iterations_after_setup"]
+        self.full_matrix_fallbacks = scalars.get("full_matrix_fallbacks", 0)
+
+    def sets_up_for(self, A: sp.csr_matrix) -> bool:
+        return not self._has_cycle_for(A)
+
+    def _has_cycle_for(self, A: sp.csr_matrix) -> bool:
+        return self._cycle is not None and int(self._cycle.sizes[0]) == A.shape[0]
+
+    def amg_hierarchy(self, A: sp.csr_matrix, filtered: bool = True):
+        """The smoothed-aggregation hierarchy (pyamg) this solver builds for A: on the filtered copy of A unless
+        ``filtered`` is false; the same for the same A (its random start vector is seeded)."""
+        import pyamg
+
+        if filtered and self.filter_theta > 0.0:
+            # The hierarchy is built on a sparser copy of A (a quarter of its entries for the SPH
+            # Laplacian at h = Δx): each V-cycle then costs a few matrix-vector products of A, and the
+            # conjugate gradients on A itself keep the full accuracy.
+            fd, fi, fp = filtered_matrix(A.data, A.indices, A.indptr, self.filter_theta)
+            F = sp.csr_matrix((fd, fi, fp), shape=A.shape)
+        else:
+            # a copy: pyamg and the V-cycle sort the hierarchy's matrices in place, and the step's matrices share
+            # their index arrays with the pair cache (pair_cache.PairCache)
+            F = A.copy()
+        # The finest level's strength of connection is the matrix itself (sorted, as pyamg's own measure would
+        # leave it): with θ = 0 the symmetric measure keeps every entry, so the aggregates are the same, and its
+        # copy of the matrix, the largest transient of the set-up, is not made (docs/method.md, Memory).
+        F.sort_indices()
+        kw = dict(symmetry="hermitian", max_coarse=200, keep=False,
+                  strength=[("predefined", {"C": F})] + ["symmetric"] * 9,
+                  presmoother=("gauss_seidel", {"sweep": "forward"}),
+                  postsmoother=("gauss_seidel", {"sweep": "backward"}))
+        if self.singular:
+            kw["B"] = np.ones((A.shape[0], 1))
+        # pyamg estimates spectral radii from a random start vector drawn from numpy's global
+        # generator; a fixed seed makes the hierarchy, and so the run, reproducible
+        state = np.random.get_state()
+        np.random.seed(20150515)
+        try:
+            return pyamg.smoothed_aggregation_solver(F, **kw)
+        finally:
+            np.random.set_state(state)
+
+    def _preconditioner(self, A: sp.csr_matrix, force: bool, filtered: bool = True) -> VCycle:
+        if force or not self._has_cycle_for(A):
+            self._cycle = VCycle(self.amg_hierarchy(A, filtered))
+            self._iterations_after_setup = None
+            self.setups += 1
+        return self._cycle
+
+    def _iterate(self, A, b, x, bnorm):
+        """A hierarchy that has gone stale (iterations up by half) is rebuilt for the next step. A solve that
+        fails is retried from the warm start with a fresh hierarchy on the filtered matrix (unless it had just
+        been built) and then, should that fail too, on the full matrix: the filtered copy can lose the spectral
+        equivalence with A (docs/results.md, Linear solvers). Each try but the last is capped at four times the
+        usual count (200 before the count is known), so that a bad preconditioner costs tens of iterations rather
+        than the whole cap."""
+        usual = self._iterations_after_setup
+        quick = min(self.max_iter, 200 if usual is None else max(50, 4 * usual))
+        start = self._vectors(x.shape[0])[4]
+        start[:] = x
+        fresh = not self._has_cycle_for(A)
+        its, rel = self._pcg(A, b, x, bnorm, force_setup=False, max_iter=quick)
+        if rel > self.tol:
+            # a failed try may have diverged: each retry starts again from the warm start
+            if not fresh:
+                x[:] = start
+                its2, rel = self._pcg(A, b, x, bnorm, force_setup=True, max_iter=quick)
+                its += its2
+            if rel > self.tol:
+                x[:] = start
+                its3, rel = self._pcg(A, b, x, bnorm, force_setup=True, filtered=False, max_iter=self.max_iter)
+                its += its3
+                self.full_matrix_fallbacks += 1
+            self._iterations_after_setup = None
+        elif usual is None:
+            self._iterations_after_setup = its
+        elif its > max(1.5 * usual, usual + 4):
+            # the kept hierarchy has gone stale: rebuild it for the next steps
+            self._cycle = None
+        return its, rel
+
+    def _pcg(self, A, b, x, bnorm, force_setup, max_iter, filtered=True):
+        cycle = self._preconditioner(A, force_setup, filtered)
+        w = self._vectors(b.shape[0])
+        return amg_pcg(csr_tuple(A), b, x, (w[0], w[1], w[2], w[3]), self.tol, bnorm, max_iter, cycle.arrays(),
+                       cycle.work())

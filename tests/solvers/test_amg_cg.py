@@ -1,0 +1,64 @@
+"""The AMG-preconditioned and the diagonal conjugate gradients against direct solves (isphcli/solvers/amg_cg.py,
+isphcli/solvers/diagonal_cg.py)."""
+
+import numpy as np
+import pytest
+import scipy.sparse.linalg as spla
+
+from isphcli.solvers import amg_cg
+from isphcli.solvers.amg_cg import AmgCG
+from isphcli.solvers.diagonal_cg import DiagonalCG
+from isphcli.solvers.multigrid import VCycle
+
+from .matrices import diagonal_first, viscous_like_matrix
+
+
+@pytest.mark.parametrize("method", [AmgCG, DiagonalCG])
+def test_a_field_by_field_solver_solves_two_components_one_after_the_other(method):
+    A, _ = viscous_like_matrix(20, 100.0)
+    rng = np.random.default_rng(3)
+    b_a, b_b = rng.standard_normal(A.shape[0]), rng.standard_normal(A.shape[0])
+    x_a, x_b = np.zeros_like(b_a), np.zeros_like(b_b)
+    its, rel = method("test", 1e-10, 5000, singular=False).solve(A, (b_a, b_b), (x_a, x_b))
+    assert rel <= 1e-10 and its > 0
+    exact_a, exact_b = spla.spsolve(A.tocsc(), b_a), spla.spsolve(A.tocsc(), b_b)
+    assert np.max(abs(x_a - exact_a)) <= 1e-8 * np.max(abs(exact_a))
+    assert np.max(abs(x_b - exact_b)) <= 1e-8 * np.max(abs(exact_b))
+
+
+def test_amg_cg_falls_back_to_the_full_matrix_when_the_filtered_hierarchy_fails(monkeypatch):
+    """A hierarchy on the filtered copy that is no preconditioner for A (here the copy is replaced by the
+    same graph Laplacian with its unknowns shuffled) must not end the solve: the solver retries on the
+    full matrix's hierarchy, and the bad tries cost their quick caps, not the whole iteration cap."""
+    A, _ = viscous_like_matrix(48, 1.0, mass=0.0)
+    rng = np.random.default_rng(5)
+    shuffle = rng.permutation(A.shape[0])
+    unrelated = diagonal_first(A[shuffle][:, shuffle])
+
+    def shuffled(data, indices, indptr, theta):
+        return unrelated.data.copy(), unrelated.indices.copy(), unrelated.indptr.copy()
+
+    monkeypatch.setattr(amg_cg, "filtered_matrix", shuffled)
+    b = rng.standard_normal(A.shape[0])
+    b -= b.mean()
+    solver = AmgCG("test", 1e-8, 5000, singular=True)
+    x = np.zeros_like(b)
+    its, rel = solver.solve(A, (b,), (x,))
+    assert rel <= 1e-8
+    assert solver.full_matrix_fallbacks == 1
+    assert its <= 200 + 50
+    exact = spla.lsqr(A, b, atol=1e-14, btol=1e-14, iter_lim=100000)[0]
+    exact -= exact.mean()
+    assert np.max(abs(x - exact)) <= 1e-6 * np.max(abs(exact))
+
+
+@pytest.mark.parametrize("filtered", [True, False])
+def test_amg_set_up_leaves_the_matrix_s_arrays_as_they_were(filtered):
+    """The step's matrices share their column indices with the pair cache (diagonal first, then the neighbours in
+    the cache's order), so building a hierarchy and its V-cycle must not sort them in place."""
+    A, _ = viscous_like_matrix(40, 100.0)
+    assert not A.has_sorted_indices
+    indices, data, indptr = A.indices.copy(), A.data.copy(), A.indptr.copy()
+    solver = AmgCG("test", 1e-8, 200, singular=False)
+    VCycle(solver.amg_hierarchy(A, filtered=filtered))
+    assert np.array_equal(A.indices, indices) and np.array_equal(A.data, data) and np.array_equal(A.indptr, indptr)
