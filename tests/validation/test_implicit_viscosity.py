@@ -86,8 +86,10 @@ def _predictor(solver, dt, implicit, theta=1.0):
     settings = solver.s
     solver.s = dataclasses.replace(settings, implicit=implicit, viscous_theta=theta)
     # each system with its own stiff-block factors: the solver keeps them across steps, and a block of another
-    # θ and Δt would leave the comparison at the solve's tolerance instead of round-off
-    solver.coupled_solver.refresh_preconditioner()
+    # θ and Δt would leave the comparison at the solve's tolerance instead of round-off (the Laplacian form has no
+    # coupled solver)
+    if solver.coupled_solver is not None:
+        solver.coupled_solver.refresh_preconditioner()
     try:
         solver.predict(dt)
     finally:
