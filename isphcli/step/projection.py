@@ -9,7 +9,8 @@ import numpy as np
 from ..sph import integration as integ
 from ..sph import pair_cache as pc
 from ..sph import properties
-from ..sph.linear import Scratch, SolverDidNotConverge, SymmetricSolver
+from ..solvers.base import Scratch, SolverDidNotConverge
+from ..solvers.factory import build_pressure_solver
 from .errors import SimulationUnstable
 from .fields import ParticleFields
 from .timer import PhaseTimer
@@ -31,9 +32,7 @@ class PressureProjection:
         self.div_rhs = np.zeros(n) if s.divergence_relaxation > 0.0 else np.zeros(0)
         self.p_increment = np.zeros(n if s.incremental_pressure else 0)
         self.p_previous = np.zeros(n)
-        self.solver = SymmetricSolver(numerics.pressure_solver.value, numerics.pressure_tolerance,
-                                      numerics.pressure_max_iterations, singular=True, name="pressure",
-                                      scratch=scratch)
+        self.solver = build_pressure_solver(numerics, scratch)
         self.iterations = 0
         self.residual = 0.0
 
@@ -91,7 +90,7 @@ class PressureProjection:
         if setting_up:
             F.pairs.release_kernel_gradients()
         try:
-            self.iterations, self.residual = self.solver.solve(matrix, self.rhs, unknown)
+            self.iterations, self.residual = self.solver.solve(matrix, (self.rhs,), (unknown,))
         except SolverDidNotConverge as exc:
             raise SimulationUnstable(str(exc)) from None
         finally:

@@ -20,7 +20,7 @@ from ..config.models import CaseConfig
 from ..particles import FLUID, WALL
 from ..sph import integration as integ
 from ..sph import operators as op
-from ..sph.linear import Scratch
+from ..solvers.base import Scratch
 from .checks import check_stability
 from .fields import ParticleFields, ParticleRoles
 from .near_contact import NearContact
@@ -122,9 +122,10 @@ class StepSolver:
                 stage.settings = settings
 
     def linear_solvers(self) -> dict[str, object]:
-        """The linear solvers whose state a restart keeps, by name."""
-        return {"pressure": self.projection.solver, "viscous": self.viscous.solver,
-                "coupled": self.viscous.coupled_solver}
+        """The linear solvers the config uses, by name: a restart keeps their state."""
+        built = {"pressure": self.projection.solver, "viscous": self.viscous.solver,
+                 "coupled": self.viscous.coupled_solver}
+        return {name: solver for name, solver in built.items() if solver is not None}
 
     def statistics(self) -> dict[str, float]:
         """The last step's solver statistics (a restart keeps them for the first sample after it)."""

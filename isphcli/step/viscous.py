@@ -10,7 +10,8 @@ from ..sph import integration as integ
 from ..sph import operators as op
 from ..sph import pair_cache as pc
 from ..sph import rigid
-from ..sph.linear import CoupledStiffBlockCG, Scratch, SolverDidNotConverge, StiffBlockPairCG, SymmetricSolver
+from ..solvers.base import Scratch, SolverDidNotConverge
+from ..solvers.factory import build_viscous_solver
 from .errors import SimulationUnstable
 from .fields import ParticleFields, ParticleRoles
 
@@ -35,19 +36,8 @@ class ViscousPredictor:
         self.previous_dt = np.zeros(1)
         self.coupling = pc.CouplingMatrix(n)
         self.iterations = 0
-        # measured on the SDD at D/Δx = 10 (docs/results.md, Linear solvers): the diagonal preconditioner needs
-        # more iterations than AMG at large λ_μ but no set-up and a cheaper iteration
-        if numerics.viscous_preconditioner == "stiff_block":
-            self.solver = StiffBlockPairCG(numerics.viscous_tolerance, numerics.viscous_max_iterations,
-                                           name="implicit viscous", scratch=scratch)
-        else:
-            self.solver = SymmetricSolver(
-                "diagonal_cg" if numerics.viscous_preconditioner == "diagonal" else "cg", numerics.viscous_tolerance,
-                numerics.viscous_max_iterations, singular=False, name="implicit viscous", scratch=scratch)
-        self.coupled_solver = CoupledStiffBlockCG(numerics.viscous_tolerance, numerics.viscous_max_iterations,
-                                                  name="implicit viscous (coupled)",
-                                                  stiff=numerics.viscous_preconditioner == "stiff_block",
-                                                  scratch=scratch)
+        self.solver = build_viscous_solver(numerics, scratch, coupled=False)  # None where unused
+        self.coupled_solver = build_viscous_solver(numerics, scratch, coupled=True)
 
     def begin(self, dt: float) -> None:
         """Before the step moves anything: the warm start of the implicit solve, then uⁿ kept in ``u_old``."""
@@ -129,10 +119,10 @@ class ViscousPredictor:
         try:
             if coupled:
                 K = self.coupling
-                iterations, _ = self.coupled_solver.solve_pair(G, (K.indptr, K.indices, K.xx, K.xy, K.yy),
-                                                               self.rhs_u, self.rhs_v, self.us, self.vs)
+                iterations, _ = self.coupled_solver.solve(G, (self.rhs_u, self.rhs_v), (self.us, self.vs),
+                                                          (K.indptr, K.indices, K.xx, K.xy, K.yy))
             else:
-                iterations, _ = self.solver.solve_pair(G, self.rhs_u, self.rhs_v, self.us, self.vs)
+                iterations, _ = self.solver.solve(G, (self.rhs_u, self.rhs_v), (self.us, self.vs))
         except SolverDidNotConverge as exc:
             raise SimulationUnstable(str(exc)) from None
         self.iterations = iterations
