@@ -64,8 +64,9 @@ def _solve_bezout(p: int, q: int, k: int):
 def no_slip_plane(form: str, scheme: str, ratio: float, direction=(1, 0), h_ratio: float = 1.0) -> tuple[float, float]:
     """δ/Δx of the lower and the upper body for the given viscous form ('stress' | 'laplacian'), blend
     ('WHM' | 'WAM') and viscosity ratio μ_s/μ_f; Δx = 1, μ_f = 1."""
-    from isphcli.sph.kernels import cubic_w, quintic_w
-    from isphcli.sph.operators import VISCOUS_LAPLACIAN, VISCOUS_STRESS, laplacian_pair_factor, viscous_pair
+    from isphcli.sph.kernels import quintic_dwdr
+    from isphcli.sph.operators import (VISCOUS_LAPLACIAN, VISCOUS_STRESS, density_and_colour_pair,
+                                       density_and_colour_self, eta_squared, laplacian_factor, viscous_pair)
     from isphcli.sph.properties import WAM, WHM, blend
 
     rows, period, top = strip_rows(*direction)
@@ -93,17 +94,15 @@ def no_slip_plane(form: str, scheme: str, ratio: float, direction=(1, 0), h_rati
     psi = np.empty(n)
     chat = np.empty(n)
     for k in range(n):
-        s, num, den = quintic_w(0.0, h), colour[k] * cubic_w(0.0, h), cubic_w(0.0, h)
+        s, num, den = density_and_colour_self(colour[k], h)
         for neighbour, dx, dy, r in pairs(k):
-            s += quintic_w(r, h)
-            w = cubic_w(r, h)
-            num += colour[neighbour] * w
-            den += w
+            s, num, den = density_and_colour_pair(r, h, colour[neighbour], s, num, den)
         psi[k] = s
         chat[k] = num / den
     code = WHM if scheme == "WHM" else WAM
     mu = np.array([blend(c, float(ratio), 1.0, code) for c in chat])
     mu_base = min(1.0, float(ratio))
+    eta2 = eta_squared(h)
     form_code = VISCOUS_STRESS if form == "stress" else VISCOUS_LAPLACIAN  # bodies at rest: body_relative is laplacian
 
     # steady x-momentum of the fluid rows: Σ_l C_kl (u_k − u_l) = 0, C_kl the pair term per unit u_kl
@@ -115,7 +114,7 @@ def no_slip_plane(form: str, scheme: str, ratio: float, direction=(1, 0), h_rati
     for a, k in enumerate(fluid):
         for neighbour, dx, dy, r in pairs(k):
             fx, _ = viscous_pair(1.0 / psi[neighbour], mu[k], mu[neighbour], mu_base, form_code,
-                                 laplacian_pair_factor(r, h), 1.0, dx, dy, 1.0, 0.0, 0.0)
+                                 laplacian_factor(quintic_dwdr(r, h) / r, r * r, eta2), 1.0, dx, dy, 1.0, 0.0, 0.0)
             A[a, a] += fx
             if neighbour in where:
                 A[a, where[neighbour]] -= fx

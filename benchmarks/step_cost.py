@@ -99,7 +99,7 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
     from isphcli.cases.builders import build
     from isphcli.config.models import CaseConfig
     from isphcli.output import checkpoint as ckpt
-    from isphcli.sph import pair_cache as pc
+    from isphcli.sph import pairs as pv
     from isphcli.step import StepSolver
 
     if threads:
@@ -148,7 +148,7 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
         C.fill(P.x, P.y, solver.box, s, ix, solver.s.h, solver.colour, solver.psi, solver.chat)
 
     def viscous_pass():
-        pc.viscous_force(P.x, P.y, solver.box, C.first, C.count, C.neighbour, C.dwr, solver.s.eta2, solver.vol,
+        pv.viscous_force(P.x, P.y, solver.box, C.first, C.count, C.neighbour, C.dwr, solver.s.eta2, solver.vol,
                          solver.a_tr, solver.mu, solver.s.mu_base, solver.s.viscous_form, solver.band_omega,
                          solver.body_of, P.u, P.v, solver.wall_axis, solver.wall_plane,
                          solver.s.beta_max, solver.visc_x, solver.visc_y)

@@ -25,8 +25,9 @@ from .config.models import (BodyForceLimit, BodyMass, CaseConfig, ContactModel, 
                             LaplacianNormalisation, OperatorPositions, PressureProjection, ProjectionWeights, Scheme,
                             ViscousForm, ViscousIntegration)
 from .particles import FLUID, SOLID, WALL
+from .sph import assembly as asm
 from .sph import operators as op
-from .sph import pair_cache as pc
+from .sph import pairs as pv
 from .sph import contact, properties, rigid, shifting
 from .sph import integration as integ
 from .sph.kernels import QUINTIC_SUPPORT, lattice_number_density
@@ -137,7 +138,7 @@ class StepSettings:
         gx, gy = map(float, phys.gravity)
         reduced = phys.gravity_form is GravityForm.reduced
         return cls(
-            h=num.h, dx=num.dx, support=QUINTIC_SUPPORT * num.h, eta2=pc.eta_squared(num.h), reynolds=phys.reynolds,
+            h=num.h, dx=num.dx, support=QUINTIC_SUPPORT * num.h, eta2=op.eta_squared(num.h), reynolds=phys.reynolds,
             viscous_theta=float(num.viscous_theta),
             incremental_pressure=num.pressure_projection is PressureProjection.incremental,
             divergence_relaxation=num.divergence_relaxation or 0.0,
@@ -265,8 +266,8 @@ class StepSolver:
         self.body_gap_min = np.full(b.count, np.inf)
         self.wall_gap_min = np.full(b.count, np.inf)
         self.contact_steps = np.zeros(1, np.int64)
-        self.pairs = pc.PairCache(n)
-        self.coupling = pc.CouplingMatrix(n)
+        self.pairs = pv.PairCache(n)
+        self.coupling = asm.CouplingMatrix(n)
         self.mat_data = np.zeros(0)  # the values of the matrices over the pair cache (its indices and row pointers)
 
         scratch = Scratch()  # the viscous and pressure solves run one after the other: one set of work vectors
@@ -302,7 +303,7 @@ class StepSolver:
         to ρ_s A, with 'uniform' ρ_s A/N each; with fluid_mass 'lattice' the fluid's ρ_f/ψ_L (docs/method.md, Body
         mass, Fluid mass)."""
         self.nl.build(self.p.x, self.p.y, support_count=self.pairs.count)
-        op.number_density_and_colour(self.p.x, self.p.y, self.box, self.nl.start, self.nl.index, self.s.h,
+        pv.number_density_and_colour(self.p.x, self.p.y, self.box, self.nl.start, self.nl.index, self.s.h,
                                      self.colour, self.psi, self.chat)
         self.mass[:] = self.p.rest_density / self.psi
         if self.s.lattice_fluid_mass:
@@ -331,14 +332,14 @@ class StepSolver:
         np.divide(1.0, self.psi, out=self.vol)
         properties.blend_viscosity(self.chat, self.s.mu_solid, self.s.mu_fluid, self.s.scheme, self.mu)
         if with_viscous_force:
-            pc.correction_tensor_and_viscous_force(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2,
+            pv.correction_tensor_and_viscous_force(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2,
                                                    self.vol, self.s.by_moment, self.a_inv, self.a_tr, self.singular,
                                                    self.mu, self.s.mu_base, self.s.viscous_form, self.band_omega,
                                                    self.body_of, self.p.u, self.p.v,
                                                    self.wall_axis, self.wall_plane, self.s.beta_max, self.visc_x,
                                                    self.visc_y)
         else:
-            pc.correction_tensor(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
+            pv.correction_tensor(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
                                  self.s.by_moment, self.a_inv, self.a_tr, self.singular)
         properties.density(self.mass, self.psi,
                            self.p.rest_density, self.chat, self.s.rho_solid, self.s.rho_fluid, self.s.scheme,
@@ -379,15 +380,15 @@ class StepSolver:
         ``body_relative``: of the body-relative form's pair viscosities instead (κ = μ)."""
         C = self.pairs
         nnz = C.nnz
-        capacity = pc.grown_capacity(self.mat_data.shape[0], nnz)
+        capacity = pv.grown_capacity(self.mat_data.shape[0], nnz)
         if capacity != self.mat_data.shape[0]:
             self.mat_data = np.zeros(capacity)
         if body_relative:
-            pc.assemble_body_relative_matrix(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2,
-                                             self.vol, kappa, self.s.mu_base, self.body_of, self.mat_data)
+            asm.assemble_laplacian_matrix(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
+                                          kappa, op.VISCOUS_BODY_RELATIVE, self.s.mu_base, self.body_of, self.mat_data)
         else:
-            pc.assemble_laplacian_matrix(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
-                                         kappa, self.mat_data)
+            asm.assemble_laplacian_matrix(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
+                                          kappa, op.VISCOUS_LAPLACIAN, 0.0, self.body_of, self.mat_data)
         return sp.csr_matrix((self.mat_data[:nnz], C.neighbour[:nnz], C.indptr), shape=(self.n, self.n))
 
     def _place_bodies(self, ref_x, ref_y, theta, x, y):
@@ -442,7 +443,7 @@ class StepSolver:
                                 self.s.reduce_y, self.gx_eff, self.gy_eff)
         if self.s.incremental_pressure:
             C = self.pairs
-            pc.gradient(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, P.p,
+            pv.gradient(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, P.p,
                         self.gpx, self.gpy)
             integ.add_pressure_acceleration(self.gpx, self.gpy, self.rho, P.phase, self.gx_eff, self.gy_eff)
 
@@ -476,10 +477,10 @@ class StepSolver:
         C = self.pairs
         relaxed = self.s.divergence_relaxation > dt
         if relaxed:  # ∇·uⁿ too, for the relaxed right side (``_divergence_to_remove``), in the same pass
-            pc.divergence_of_two(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, self.us,
+            pv.divergence_of_two(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, self.us,
                                  self.vs, self.u_old, self.v_old, self.div, self.div_rhs)
         else:
-            pc.divergence(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, self.us,
+            pv.divergence(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, self.us,
                           self.vs, self.div)
         integ.update_number_density(self.psi, self.div, dt, self.psi_star)
         properties.density(self.mass, self.psi_star, P.rest_density, self.chat, self.s.rho_solid, self.s.rho_fluid,
@@ -519,7 +520,7 @@ class StepSolver:
 
         # Eq. (25)
         T.start("correction")
-        pc.gradient(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, unknown,
+        pv.gradient(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.vol, self.a_inv, unknown,
                     self.gpx, self.gpy)
         integ.correct_velocity(self.u_free, self.v_free, self.gpx, self.gpy, self.rho_star, P.phase, dt, u, v)
 
@@ -586,20 +587,21 @@ class StepSolver:
                              self.s.reynolds, dt, self.s.viscous_theta, P.u, P.v, self.gx_eff, self.gy_eff, P.u, P.v,
                              px, py, self.wall_axis, self.wall_plane, self.s.beta_max, self.rhs_u, self.rhs_v)
         if relative:
-            pc.add_band_rotation(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.mu,
-                                 self.s.mu_base, self.band_omega, self.body_of, self.dirichlet, self.rhs_u, self.rhs_v)
+            asm.add_band_rotation(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
+                                  self.mu, self.s.mu_base, self.band_omega, self.body_of, self.dirichlet, self.rhs_u,
+                                  self.rhs_v)
         coupled = False
         if self.s.stress_form or relative:
             C, K = self.pairs, self.coupling
-            K.nnz = pc.coupling_row_pointers(C.first, C.count, C.neighbour, self.mu, self.s.mu_base,
-                                             self.s.viscous_form, self.body_of, self.dirichlet, K.indptr)
+            K.nnz = asm.coupling_row_pointers(C.first, C.count, C.neighbour, self.mu, self.s.mu_base,
+                                              self.s.viscous_form, self.body_of, self.dirichlet, K.indptr)
             if K.nnz:
                 coupled = True
-                K.ensure(pc.grown_capacity(K.capacity, K.nnz))
-                pc.assemble_coupling(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
-                                     self.mu, self.s.mu_base, self.s.viscous_form, self.body_of, self.dirichlet,
-                                     self.s.viscous_theta, P.u, P.v, K.indptr, K.indices,
-                                     K.xx, K.xy, K.yy, self.rhs_u, self.rhs_v)
+                K.ensure(pv.grown_capacity(K.capacity, K.nnz))
+                asm.assemble_coupling(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol,
+                                      self.mu, self.s.mu_base, self.s.viscous_form, self.body_of, self.dirichlet,
+                                      self.s.viscous_theta, P.u, P.v, K.indptr, K.indices,
+                                      K.xx, K.xy, K.yy, self.rhs_u, self.rhs_v)
         self.us += P.u  # the warm start: uⁿ plus the increment ``_viscous_warm_start`` left in us, vs
         self.vs += P.v
         try:
@@ -625,7 +627,7 @@ class StepSolver:
                     np.subtract(star, now, out=w)
                     w *= theta
                     w += now
-            pc.viscous_force(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.a_tr,
+            pv.viscous_force(px, py, self.box, C.first, C.count, C.neighbour, C.dwr, self.s.eta2, self.vol, self.a_tr,
                              self.mu, self.s.mu_base, self.s.viscous_form, self.band_omega, self.body_of, wu, wv,
                              self.wall_axis,
                              self.wall_plane, self.s.beta_max, self.visc_x, self.visc_y)
@@ -797,8 +799,8 @@ class StepSolver:
         """The largest and the mean |∇·u| over the fluid particles, from one divergence pass."""
         P = self.p
         self.nl.update(P.x, P.y)
-        op.divergence(P.x, P.y, self.box, self.nl.start, self.nl.index, self.s.h, self.vol, self.a_inv, P.u, P.v,
-                      self.div)
+        pv.divergence_at(P.x, P.y, self.box, self.nl.start, self.nl.index, self.s.h, self.vol, self.a_inv, P.u, P.v,
+                         self.div)
         m = P.phase == FLUID
         if not m.any():
             return 0.0, 0.0

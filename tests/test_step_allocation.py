@@ -52,7 +52,7 @@ def test_a_step_allocates_nothing_per_particle(viscous, form):
 def test_the_pressure_set_up_runs_without_the_kernel_gradients(monkeypatch):
     """The AMG set-up, the step's memory peak, runs with W'/r released: the traced peak of the first pressure solve
     is lower by about that array (8 bytes per cached pair) than with it held, and the step is bitwise the same."""
-    from isphcli.sph.pair_cache import PairCache
+    from isphcli.sph.pairs import PairCache
 
     def first_step(release):
         if not release:

@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..sph.pairs import ParticleOperators
+
 DEFAULT_FRAMES = 5
 FLUID, SOLID, WALL = 0, 1, 2
 
@@ -162,62 +164,14 @@ def choose_frames(frame_times: np.ndarray, times, path: Path, count: int = DEFAU
 # ------------------------------------------------------------------------------------------- fields
 
 
-@dataclass
-class ParticleOperators:
-    """The corrected gradient's ingredients over one frame's positions, as the step computes them: the neighbour
-    list (reach 3h), volumes V = 1/ψ (Eq. 6, self term included) and a⁻¹ (Eq. 17). Shared by the vorticity and
-    by the interpolation onto other points (``output/grid.py``)."""
-
-    x: np.ndarray
-    y: np.ndarray
-    box: object  # sph.neighbors.Box
-    h: float
-    neighbours: object  # sph.neighbors.NeighborList
-    volume: np.ndarray
-    a_inv: np.ndarray
-
-    def gradient(self, f) -> tuple[np.ndarray, np.ndarray]:
-        """∇f at every particle by Eq. (13)."""
-        from ..sph import operators as op
-
-        n = self.x.shape[0]
-        fx, fy = np.zeros(n), np.zeros(n)
-        nl = self.neighbours
-        op.gradient(self.x, self.y, self.box.as_tuple(), nl.start, nl.index, self.h, self.volume, self.a_inv,
-                    np.ascontiguousarray(f, np.float64), fx, fy)
-        return fx, fy
-
-    def vorticity(self, u, v) -> np.ndarray:
-        """ω = ∂v/∂x − ∂u/∂y."""
-        _, dudy = self.gradient(u)
-        dvdx, _ = self.gradient(v)
-        return dvdx - dudy
-
-
 def particle_operators(x, y, phase, config, box) -> ParticleOperators:
-    """``ParticleOperators`` at the positions x, y: number density ψ (Eq. 6, self term included), V = 1/ψ and
-    a⁻¹ (Eq. 17); near-singular a falls back to the uncorrected operator, as in the solver."""
+    """``sph.pairs.ParticleOperators`` at the positions x, y of a frame, with the solid phase's colour and the
+    run's Laplacian normalisation."""
     from ..config.models import LaplacianNormalisation
-    from ..sph import operators as op
-    from ..sph.kernels import QUINTIC_SUPPORT
-    from ..sph.neighbors import NeighborList
 
-    x = np.ascontiguousarray(x, np.float64)
-    y = np.ascontiguousarray(y, np.float64)
-    n = x.shape[0]
-    h = config.numerics.h
-    nl = NeighborList(n, box, QUINTIC_SUPPORT * h, 0.0)
-    nl.build(x, y)
-    b = box.as_tuple()
-    colour = (np.asarray(phase) == SOLID).astype(np.float64)
-    psi, chat = np.zeros(n), np.zeros(n)
-    op.number_density_and_colour(x, y, b, nl.start, nl.index, h, colour, psi, chat)
-    volume = 1.0 / psi
-    a_inv, a_trace, singular = np.zeros((n, 3)), np.zeros(n), np.zeros(n, np.bool_)
     by_moment = config.numerics.laplacian_normalisation is LaplacianNormalisation.second_moment
-    op.correction_tensor(x, y, b, nl.start, nl.index, h, volume, by_moment, a_inv, a_trace, singular)
-    return ParticleOperators(x, y, box, h, nl, volume, a_inv)
-
+    return ParticleOperators.at(x, y, box, config.numerics.h, colour=(np.asarray(phase) == SOLID),
+                                by_moment=by_moment)
 
 
 def body_state(view: RunView, t: float) -> list[tuple[float, float, float]]:

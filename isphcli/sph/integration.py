@@ -1,7 +1,8 @@
 """The particle-wise kernels of the time step (Eqs. 19, 21, 22, 24, 25, 26) and its checks: positions, the
 viscous predictor's explicit update and implicit system, the effective body force, the number-density update,
 the pressure right-hand side and the velocity correction, over structure-of-arrays data. ``step.py`` calls them
-in the paper's order; the pair operators they complement are in ``operators.py`` and ``pair_cache.py``."""
+in the paper's order; the pair operators they complement are in ``pairs.py`` and ``assembly.py``, their pair
+formulas in ``operators.py``."""
 
 import math
 

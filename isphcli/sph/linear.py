@@ -288,7 +288,7 @@ class SymmetricSolver:
             F = sp.csr_matrix((fd, fi, fp), shape=A.shape)
         else:
             # a copy: pyamg and the V-cycle sort the hierarchy's matrices in place, and the step's matrices share
-            # their index arrays with the pair cache (pair_cache.PairCache)
+            # their index arrays with the pair cache (pairs.PairCache)
             F = A.copy()
         # The finest level's strength of connection is the matrix itself (sorted, as pyamg's own measure would
         # leave it): with θ = 0 the symmetric measure keeps every entry, so the aggregates are the same, and its
@@ -845,7 +845,7 @@ def _scatter_pair_dot(rows, z, r_a, r_b, z_a, z_b):
 class CoupledStiffBlockCG(StiffBlockPairCG):
     """Conjugate gradients on the coupled system of the stress-form implicit viscous predictor: the scalar
     matrix A (the base viscosity, one per velocity component) plus the 2×2-block coupling C of the excess
-    viscosity (``pair_cache.CouplingMatrix``). Both are symmetric, so the system is symmetric positive
+    viscosity (``assembly.CouplingMatrix``). Both are symmetric, so the system is symmetric positive
     definite. Preconditioner as ``StiffBlockPairCG``: the stiff rows (a body and its band) form one block of
     both components, factorised exactly (sparse LU), every other row is scaled by its own 2×2 diagonal block
     (with ``stiff=False`` only the latter). Converged when the residual of both components together is below

@@ -40,10 +40,15 @@ def minimum_image(dx, length, periodic):
 
 
 @njit(cache=True, inline="always")
+def displacement(x, y, i, j, len_x, len_y, per_x, per_y):
+    """r_ij = r_i − r_j by the minimum image."""
+    return minimum_image(x[i] - x[j], len_x, per_x), minimum_image(y[i] - y[j], len_y, per_y)
+
+
+@njit(cache=True, inline="always")
 def separation(x, y, i, j, len_x, len_y, per_x, per_y):
     """r_ij = r_i − r_j by the minimum image, and its length."""
-    dx = minimum_image(x[i] - x[j], len_x, per_x)
-    dy = minimum_image(y[i] - y[j], len_y, per_y)
+    dx, dy = displacement(x, y, i, j, len_x, len_y, per_x, per_y)
     return dx, dy, math.sqrt(dx * dx + dy * dy)
 
 

@@ -1,21 +1,14 @@
-"""Number density and the corrected SPH operators (Eqs. 13, 14, 15, 16, 17): the pair formulas the time step
-uses through ``sph/pair_cache.py`` (``laplacian_pair_factor``, ``harmonic_mean``, ``wall_extrapolation``,
-``viscous_pair``), and the direct forms that evaluate the kernel pair by pair at any positions, for the set-up
-(ψ⁰), the diagnostics and the pictures (number density, correction tensor, gradient, divergence). The direct
-Laplacian, viscous force and matrix are test oracles in ``tests/sph/direct_operators.py``.
-
-The direct forms take positions ``x, y``, the periodic ``box`` tuple and the CSR neighbour list
-``start, index`` (self excluded, Verlet skin included: pairs beyond 3h contribute nothing).
-Vectors are returned through ``out`` arrays so that the time loop allocates nothing.
+"""The pair-level formulas of the corrected SPH operators (Eqs. 6, 13, 14, 15, 16, 17): what one pair adds to a
+sum, and what a row's sums become. Each formula is written here once; the passes over the pairs that use them
+are ``sph/pairs.py`` (the operators) and ``sph/assembly.py`` (the matrices of the implicit solves).
 
 Conventions: r_ij = r_i − r_j; ∇_i W_ij = W'(r) r_ij / r; V_j = 1/ψ_j; d = 2.
 """
 
 
-from numba import njit, prange
+from numba import njit
 
-from .kernels import cubic_w, quintic_dwdr, quintic_w
-from .neighbors import separation
+from .kernels import cubic_w, quintic_w
 
 DIM = 2
 ETA2_FACTOR = 0.01  # η² = 0.01 h² in the Laplacian's denominator (Eq. 15)
@@ -24,38 +17,74 @@ SINGULAR_DETERMINANT = 1e-6  # det(a)/(tr a / 2)² below which a_i counts as nea
 VISCOUS_LAPLACIAN, VISCOUS_STRESS, VISCOUS_BODY_RELATIVE = 0, 1, 2
 
 
-@njit(cache=True, parallel=True)
-def number_density_and_colour(x, y, box, start, index, h, colour, psi, colour_smoothed):
-    """ψ_i = Σ_j W_ij with the self term (docs/method.md, Kernel and h), and ĉ_i, the Shepard-normalised colour
-    (Eq. 6)."""
-    lo_x, lo_y, len_x, len_y, per_x, per_y = box
-    w0 = quintic_w(0.0, h)
+@njit(cache=True, inline="always")
+def density_and_colour_self(colour_i, h):
+    """The self terms of ψ_i = Σ_j W_ij (docs/method.md, Kernel and h) and of the two sums of the
+    Shepard-normalised colour ĉ_i = Σ_j c_j W^c_ij / Σ_j W^c_ij (Eq. 6): the row's sums start from them."""
     c0 = cubic_w(0.0, h)
-    for i in prange(x.shape[0]):
-        s = w0
-        num = colour[i] * c0
-        den = c0
-        for k in range(start[i], start[i + 1]):
-            j = index[k]
-            dx, dy, r = separation(x, y, i, j, len_x, len_y, per_x, per_y)
-            s += quintic_w(r, h)
-            wc = cubic_w(r, h)
-            num += colour[j] * wc
-            den += wc
-        psi[i] = s
-        colour_smoothed[i] = num / den
+    return quintic_w(0.0, h), colour_i * c0, c0
 
 
 @njit(cache=True, inline="always")
-def laplacian_pair_factor(r, h):
-    """F_ij = r_ij·∇_i W_ij / (r_ij² + η²) of Eq. (15) (≤ 0)."""
-    return quintic_dwdr(r, h) * r / (r * r + ETA2_FACTOR * h * h)
+def density_and_colour_pair(r, h, colour_j, psi_sum, colour_sum, weight_sum):
+    """The row sums of ``density_and_colour_self`` with neighbour j at distance r added; ĉ_i is then
+    ``colour_sum / weight_sum``."""
+    wc = cubic_w(r, h)
+    return psi_sum + quintic_w(r, h), colour_sum + colour_j * wc, weight_sum + wc
+
+
+def eta_squared(h: float) -> float:
+    """η² of the Laplacian factor (Eq. 15), for the passes' ``eta2`` argument."""
+    return ETA2_FACTOR * h * h
+
+
+@njit(cache=True, inline="always")
+def laplacian_factor(dwr_k, r2, eta2):
+    """F_ij = r_ij·∇_i W_ij / (r_ij² + η²) = W'(r) r/(r² + η²) of Eq. (15) (≤ 0), from W'(r)/r and r²."""
+    return dwr_k * r2 / (r2 + eta2)
 
 
 @njit(cache=True, inline="always")
 def harmonic_mean(a, b):
     """κ_ij = 2 κ_i κ_j / (κ_i + κ_j) (Eq. 16)."""
     return 2.0 * a * b / (a + b)
+
+
+@njit(cache=True, inline="always")
+def add_tensor_terms(axx, axy, ayy, moment, volume_j, dwr_k, lap_k, dx, dy):
+    """The row sums of a_i^{αβ} = Σ_j V_j (x_j − x_i)^α ∂W_ij/∂x_i^β (Eq. 17), stored as (xx, xy, yy), and of the
+    second moment m_i of ``store_inverse``, with neighbour j's terms added."""
+    f = -volume_j * dwr_k
+    return axx + f * dx * dx, axy + f * dx * dy, ayy + f * dy * dy, moment - volume_j * lap_k * (dx * dx + dy * dy)
+
+
+@njit(cache=True, inline="always")
+def store_inverse(i, axx, axy, ayy, moment, by_moment, a_inv, a_trace, singular):
+    """Store a_i⁻¹ and the Laplacian normalisation trace: tr a_i (Eq. 15 as written) or, with
+    ``by_moment``, the regularised second moment m_i = Σ_j V_j (−W'_ij) r_ij³/(r_ij² + η²), for which the
+    operator of Eq. (15) returns exactly 2d for f = |r − r_i|² whatever the neighbourhood. a_i is symmetric (an
+    outer product of r_ij with itself); where it is near singular the uncorrected operator is used
+    (a_inv = identity) and ``singular[i]`` is set."""
+    tr = axx + ayy
+    det = axx * ayy - axy * axy
+    norm = moment if by_moment else tr
+    a_trace[i] = norm if norm > 0.0 else float(DIM)
+    if tr > 0.0 and det > SINGULAR_DETERMINANT * (0.5 * tr) ** 2:
+        a_inv[i, 0] = ayy / det
+        a_inv[i, 1] = -axy / det
+        a_inv[i, 2] = axx / det
+        singular[i] = False
+    else:
+        a_inv[i, 0] = 1.0
+        a_inv[i, 1] = 0.0
+        a_inv[i, 2] = 1.0
+        singular[i] = True
+
+
+@njit(cache=True, inline="always")
+def corrected(a_inv, i, bx, by):
+    """(a_iᵀ)⁻¹ b of the corrected gradient (Eq. 13), a_i⁻¹ stored as (xx, xy, yy)."""
+    return a_inv[i, 0] * bx + a_inv[i, 1] * by, a_inv[i, 1] * bx + a_inv[i, 2] * by
 
 
 @njit(cache=True, inline="always")
@@ -87,10 +116,19 @@ def pair_form(form, body_i, body_j):
 
 
 @njit(cache=True, inline="always")
-def viscous_pair(volume_j, mu_i, mu_j, mu_base, form, lap_k, beta, dx, dy, du, dv, omega_ij):
-    """One pair's term of the viscous force, before the 2d/tr a_i scale, in the form ``form``.
+def laplacian_coefficient(form_ij, kappa_i, kappa_j, kappa_base):
+    """The coefficient of a pair's Laplacian-form term in the pair's form ``form_ij`` (``pair_form``): κ_ij of
+    Eq. (16), or the base viscosity μ_b in the stress form, which carries the excess in its central part."""
+    if form_ij == VISCOUS_STRESS:
+        return kappa_base
+    return harmonic_mean(kappa_i, kappa_j)
 
-    ``VISCOUS_LAPLACIAN`` (Eq. 14): V_j μ_ij F_ij β u_ij. ``VISCOUS_STRESS``, the divergence of τ = μ(∇u + ∇uᵀ) of
+
+@njit(cache=True, inline="always")
+def viscous_pair(volume_j, mu_i, mu_j, mu_base, form, lap_k, beta, dx, dy, du, dv, omega_ij):
+    """One pair's term of the viscous force of Eq. (14), before the 2d/tr a_i scale, in the form ``form``.
+
+    ``VISCOUS_LAPLACIAN``: V_j μ_ij F_ij β u_ij. ``VISCOUS_STRESS``, the divergence of τ = μ(∇u + ∇uᵀ) of
     Eq. (3): the base viscosity μ_b = min(μ_f, μ_s) in the same form, and the excess μ_ij − μ_b in the central form
     (d + 2) V_j (μ_ij − μ_b) F_ij (e_ij·u_ij) e_ij, zero for any rigid motion pair by pair (u_ij ⊥ e_ij).
     ``VISCOUS_BODY_RELATIVE``, on the band's pairs (``pair_form``): the Laplacian form with its excess taken on the
@@ -98,113 +136,18 @@ def viscous_pair(volume_j, mu_i, mu_j, mu_base, form, lap_k, beta, dx, dy, du, d
     rigid motion at the body's rate Ω_ij (``omega_ij``, the pair's mean of ``rigid.band_angular_velocity``). β,
     the wall extrapolation, enters the velocity differences only (docs/method.md, **Viscous term**)."""
     mu_ij = harmonic_mean(mu_i, mu_j)
-    if form != VISCOUS_STRESS:
-        c = volume_j * mu_ij * lap_k * beta
-        fx = c * du
-        fy = c * dv
-        if form == VISCOUS_BODY_RELATIVE:
-            excess = mu_ij - mu_base
-            if excess > 0.0:
-                q = volume_j * excess * lap_k * omega_ij
-                fx += q * dy
-                fy -= q * dx
-        return fx, fy
-    c = volume_j * mu_base * lap_k * beta
+    c = volume_j * laplacian_coefficient(form, mu_i, mu_j, mu_base) * lap_k * beta
     fx = c * du
     fy = c * dv
     excess = mu_ij - mu_base
-    if excess > 0.0:
-        p = (DIM + 2) * volume_j * excess * lap_k * (dx * du + dy * dv) / (dx * dx + dy * dy)
-        fx += p * dx
-        fy += p * dy
+    if form == VISCOUS_BODY_RELATIVE:
+        if excess > 0.0:
+            q = volume_j * excess * lap_k * omega_ij
+            fx += q * dy
+            fy -= q * dx
+    elif form == VISCOUS_STRESS:
+        if excess > 0.0:
+            p = (DIM + 2) * volume_j * excess * lap_k * (dx * du + dy * dv) / (dx * dx + dy * dy)
+            fx += p * dx
+            fy += p * dy
     return fx, fy
-
-
-@njit(cache=True, inline="always")
-def _store_inverse(i, axx, axy, ayy, moment, by_moment, a_inv, a_trace, singular):
-    """Store a_i⁻¹ and the Laplacian normalisation trace: tr a_i (Eq. 15 as written) or, with
-    ``by_moment``, the regularised second moment m_i = Σ_j V_j (−W'_ij) r_ij³/(r_ij² + η²), for which the
-    operator of Eq. (15) returns exactly 2d for f = |r − r_i|² whatever the neighbourhood."""
-    tr = axx + ayy
-    det = axx * ayy - axy * axy
-    norm = moment if by_moment else tr
-    a_trace[i] = norm if norm > 0.0 else float(DIM)
-    if tr > 0.0 and det > SINGULAR_DETERMINANT * (0.5 * tr) ** 2:
-        a_inv[i, 0] = ayy / det
-        a_inv[i, 1] = -axy / det
-        a_inv[i, 2] = axx / det
-        singular[i] = False
-    else:
-        a_inv[i, 0] = 1.0
-        a_inv[i, 1] = 0.0
-        a_inv[i, 2] = 1.0
-        singular[i] = True
-
-
-@njit(cache=True, parallel=True)
-def correction_tensor(x, y, box, start, index, h, volume, by_moment, a_inv, a_trace, singular):
-    """Inverse of a_i^{αβ} = Σ_j V_j (x_j − x_i)^α ∂W_ij/∂x_i^β (Eq. 17), stored as (xx, xy, yy).
-
-    a_i is symmetric (an outer product of r_ij with itself). Where it is near singular the
-    uncorrected operator is used (a_inv = identity) and ``singular[i]`` is set.
-    """
-    lo_x, lo_y, len_x, len_y, per_x, per_y = box
-    for i in prange(x.shape[0]):
-        axx = 0.0
-        axy = 0.0
-        ayy = 0.0
-        moment = 0.0
-        for k in range(start[i], start[i + 1]):
-            j = index[k]
-            dx, dy, r = separation(x, y, i, j, len_x, len_y, per_x, per_y)
-            if r <= 0.0:
-                continue
-            f = -volume[j] * quintic_dwdr(r, h) / r
-            axx += f * dx * dx
-            axy += f * dx * dy
-            ayy += f * dy * dy
-            moment += f * r ** 4 / (r * r + ETA2_FACTOR * h * h)
-        _store_inverse(i, axx, axy, ayy, moment, by_moment, a_inv, a_trace, singular)
-
-
-@njit(cache=True, parallel=True)
-def gradient(x, y, box, start, index, h, volume, a_inv, f, grad_x, grad_y):
-    """Corrected gradient ∇f_i = (a_iᵀ)⁻¹ Σ_j V_j (f_j − f_i) ∇_i W_ij (Eq. 13)."""
-    lo_x, lo_y, len_x, len_y, per_x, per_y = box
-    for i in prange(x.shape[0]):
-        bx = 0.0
-        by = 0.0
-        for k in range(start[i], start[i + 1]):
-            j = index[k]
-            dx, dy, r = separation(x, y, i, j, len_x, len_y, per_x, per_y)
-            if r <= 0.0:
-                continue
-            c = volume[j] * (f[j] - f[i]) * quintic_dwdr(r, h) / r
-            bx += c * dx
-            by += c * dy
-        grad_x[i] = a_inv[i, 0] * bx + a_inv[i, 1] * by
-        grad_y[i] = a_inv[i, 1] * bx + a_inv[i, 2] * by
-
-
-@njit(cache=True, parallel=True)
-def divergence(x, y, box, start, index, h, volume, a_inv, u, v, div):
-    """Corrected divergence ∇·u_i = tr(B_i a_i⁻¹), B_i^{αβ} = Σ_j V_j (u_j − u_i)^α ∂W_ij/∂x_i^β (Eq. 13)."""
-    lo_x, lo_y, len_x, len_y, per_x, per_y = box
-    for i in prange(x.shape[0]):
-        bxx = 0.0
-        bxy = 0.0
-        byx = 0.0
-        byy = 0.0
-        for k in range(start[i], start[i + 1]):
-            j = index[k]
-            dx, dy, r = separation(x, y, i, j, len_x, len_y, per_x, per_y)
-            if r <= 0.0:
-                continue
-            c = volume[j] * quintic_dwdr(r, h) / r
-            du = c * (u[j] - u[i])
-            dv = c * (v[j] - v[i])
-            bxx += du * dx
-            bxy += du * dy
-            byx += dv * dx
-            byy += dv * dy
-        div[i] = bxx * a_inv[i, 0] + bxy * a_inv[i, 1] + byx * a_inv[i, 1] + byy * a_inv[i, 2]

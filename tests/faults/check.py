@@ -63,7 +63,7 @@ FAULTS = (
           "            limits.append(rho_min * self.s.h * self.s.h * self.s.reynolds / mu_max)",
           "            pass",
           (CHANNEL, STATIC, SDD)),
-    Fault("a sign in the corrected gradient (Eq. 13)", "isphcli/sph/pair_cache.py",
+    Fault("a sign in the corrected gradient (Eq. 13)", "isphcli/sph/pairs.py",
           "c = volume[j] * (f[j] - f[i]) * dwr[k]", "c = volume[j] * (f[i] - f[j]) * dwr[k]",
           (STATIC, CHANNEL, SDD)),
     Fault("the correction tensor left out (Eq. 17)", "isphcli/sph/operators.py",
@@ -95,7 +95,7 @@ FAULTS = (
           "                impulse = c * dt * w / (1.0 + c * dt * (wi + wj))",
           (CONTACT,)),
     Fault("the body-relative form's rotation term dropped", "isphcli/sph/operators.py",
-          "                q = volume_j * excess * lap_k * omega_ij", "                q = 0.0",
+          "            q = volume_j * excess * lap_k * omega_ij", "            q = 0.0",
           ("tests/sph/test_viscous_form.py", ROTATION)),
 )
 

@@ -20,11 +20,14 @@ def lattice(n, dx, jitter=0.0, seed=0, periodic=False):
     return x, y
 
 
-def neighbours(x, y, h, length, periodic=False, skin=0.0):
+def _box(x, y, length, periodic):
     if periodic:
-        box = Box(0.0, 0.0, length, length, True, True)
-    else:
-        box = Box(x.min() - 1e-9, y.min() - 1e-9, x.max() - x.min() + 2e-9, y.max() - y.min() + 2e-9, False, False)
+        return Box(0.0, 0.0, length, length, True, True)
+    return Box(x.min() - 1e-9, y.min() - 1e-9, x.max() - x.min() + 2e-9, y.max() - y.min() + 2e-9, False, False)
+
+
+def neighbours(x, y, h, length, periodic=False, skin=0.0):
+    box = _box(x, y, length, periodic)
     nl = NeighborList(x.size, box, 3.0 * h, skin * h)
     nl.build(x, y)
     return box.as_tuple(), nl
@@ -38,3 +41,15 @@ def make_lattice():
 @pytest.fixture
 def make_neighbours():
     return neighbours
+
+
+def operators(x, y, h, length, periodic=False, skin=0.0, colour=None, by_moment=False):
+    """``ParticleOperators`` at x, y in the box of ``neighbours``."""
+    from isphcli.sph.pairs import ParticleOperators
+
+    return ParticleOperators.at(x, y, _box(x, y, length, periodic), h, colour=colour, by_moment=by_moment, skin=skin)
+
+
+@pytest.fixture
+def make_operators():
+    return operators
