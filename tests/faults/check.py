@@ -126,7 +126,12 @@ def run_fault(fault: Fault, work: Path) -> dict:
         shutil.rmtree(tree)
     _copy_tree(tree)
     _apply(tree, fault)
-    env = dict(os.environ, PYTHONPATH=str(tree), NUMBA_CACHE_DIR=str(work / "numba-cache"))
+    # a fresh numba cache for each fault: a kernel's cache entry is keyed by its own file, not by the files of the
+    # inlined pair formulas it was compiled with (sph/operators.py), so a shared cache would run an earlier fault
+    cache = work / "numba-cache"
+    if cache.exists():
+        shutil.rmtree(cache)
+    env = dict(os.environ, PYTHONPATH=str(tree), NUMBA_CACHE_DIR=str(cache))
     t0 = time.perf_counter()
     # the pins are left out and the run stops at its first failure: the test named is then the first physics
     # test, in the order of ``fault.tests``, that the fault breaks
