@@ -99,7 +99,7 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
     from isphcli.cases.builders import build
     from isphcli.config.models import CaseConfig
     from isphcli.output import checkpoint as ckpt
-    from isphcli.sph import pair_cache as pc
+    from isphcli.sph import pairs as pv
     from isphcli.step import StepSolver
 
     if threads:
@@ -148,7 +148,7 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
         C.fill(P.x, P.y, solver.box, s, ix, settings.h, F.colour, F.psi, F.chat)
 
     def viscous_pass():
-        pc.viscous_force(P.x, P.y, solver.box, C.first, C.count, C.neighbour, C.dwr, settings.eta2, F.vol, F.a_tr,
+        pv.viscous_force(P.x, P.y, solver.box, C.first, C.count, C.neighbour, C.dwr, settings.eta2, F.vol, F.a_tr,
                          F.mu, settings.mu_base, settings.viscous_form, V.band_omega, R.body_of, P.u, P.v,
                          R.wall_axis, R.wall_plane, settings.beta_max, V.visc_x, V.visc_y)
 

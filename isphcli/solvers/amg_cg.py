@@ -151,7 +151,7 @@ class AmgCG(FieldByFieldSolver):
             F = sp.csr_matrix((fd, fi, fp), shape=A.shape)
         else:
             # a copy: pyamg and the V-cycle sort the hierarchy's matrices in place, and the step's matrices share
-            # their index arrays with the pair cache (pair_cache.PairCache)
+            # their index arrays with the pair cache (pairs.PairCache)
             F = A.copy()
         # The finest level's strength of connection is the matrix itself (sorted, as pyamg's own measure would
         # leave it): with θ = 0 the symmetric measure keeps every entry, so the aggregates are the same, and its

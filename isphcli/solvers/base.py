@@ -7,7 +7,7 @@ Every solver solves the symmetric positive (semi-)definite systems of the step i
 ``rhs`` and ``x`` are tuples of fields, one per component: one for the pressure Poisson equation (Eq. 24), two
 (u, v) for the implicit viscous predictor (Eq. 21). The system is A ⊗ I — the scalar matrix A on each component —
 plus, for a viscous form that couples the components, the 2×2-block coupling C of ``coupling`` (the CSR arrays
-``(indptr, indices, xx, xy, yy)`` of ``pair_cache.CouplingMatrix``). x holds the warm start and is overwritten
+``(indptr, indices, xx, xy, yy)`` of ``assembly.CouplingMatrix``). x holds the warm start and is overwritten
 with the solution. The shape is one for one field and for two so that the caller need not know which solver it
 holds: a solver of one field solves the components one after another (``FieldByFieldSolver``), a pair solver
 advances both in one pass over the matrix, and the coupled solver needs both together; each returns the same

@@ -1,6 +1,6 @@
 """Conjugate gradients on the coupled system of the stress-form and body-relative implicit viscous predictor
 (Eq. 21): the scalar matrix A (the base viscosity, one per velocity component) plus the 2×2-block coupling C of the
-excess viscosity (``pair_cache.CouplingMatrix``)."""
+excess viscosity (``assembly.CouplingMatrix``)."""
 
 from __future__ import annotations
 

@@ -13,7 +13,8 @@ from ..config.models import BodyMass
 from ..particles import FLUID, SOLID, WALL
 from ..sph import integration as integ
 from ..sph import operators as op
-from ..sph import pair_cache as pc
+from ..sph import assembly as asm
+from ..sph import pairs as pv
 from ..sph import properties
 from ..sph.kernels import lattice_number_density
 from ..sph.neighbors import NeighborList
@@ -63,7 +64,7 @@ class ParticleFields:
         n = self.particles.count
         self.count = n
         self.neighbours = NeighborList(n, setup.box, settings.support, settings.neighbour_skin)
-        self.pairs = pc.PairCache(n)
+        self.pairs = pv.PairCache(n)
         self.psi, self.chat, self.vol, self.a_tr = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
         self.a_inv = np.zeros((n, 3))
         self.singular = np.zeros(n, np.bool_)
@@ -82,7 +83,7 @@ class ParticleFields:
         mass, Fluid mass). Then the fields at the initial positions."""
         s, P, B = self.settings, self.particles, self.bodies
         self.neighbours.build(P.x, P.y, support_count=self.pairs.count)
-        op.number_density_and_colour(P.x, P.y, self.box, self.neighbours.start, self.neighbours.index, s.h,
+        pv.number_density_and_colour(P.x, P.y, self.box, self.neighbours.start, self.neighbours.index, s.h,
                                      self.colour, self.psi, self.chat)
         self.mass[:] = P.rest_density / self.psi
         if s.lattice_fluid_mass:
@@ -114,13 +115,13 @@ class ParticleFields:
         properties.blend_viscosity(self.chat, s.mu_solid, s.mu_fluid, s.scheme, self.mu)
         if viscous_force is not None:
             band_omega, u, v, force_x, force_y = viscous_force
-            pc.correction_tensor_and_viscous_force(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, s.eta2,
+            pv.correction_tensor_and_viscous_force(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, s.eta2,
                                                    self.vol, s.by_moment, self.a_inv, self.a_tr, self.singular,
                                                    self.mu, s.mu_base, s.viscous_form, band_omega, self.roles.body_of,
                                                    u, v, self.roles.wall_axis, self.roles.wall_plane, s.beta_max,
                                                    force_x, force_y)
         else:
-            pc.correction_tensor(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, s.eta2, self.vol,
+            pv.correction_tensor(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, s.eta2, self.vol,
                                  s.by_moment, self.a_inv, self.a_tr, self.singular)
         properties.density(self.mass, self.psi, self.particles.rest_density, self.chat, s.rho_solid, s.rho_fluid,
                            s.scheme, s.blend_density, self.rho)
@@ -138,13 +139,13 @@ class ParticleFields:
         ``body_relative``: of the body-relative form's pair viscosities instead (κ = μ)."""
         s, C = self.settings, self.pairs
         nnz = C.nnz
-        capacity = pc.grown_capacity(self.mat_data.shape[0], nnz)
+        capacity = pv.grown_capacity(self.mat_data.shape[0], nnz)
         if capacity != self.mat_data.shape[0]:
             self.mat_data = np.zeros(capacity)
         if body_relative:
-            pc.assemble_body_relative_matrix(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, s.eta2,
-                                             self.vol, kappa, s.mu_base, self.roles.body_of, self.mat_data)
+            form, kappa_base = op.VISCOUS_BODY_RELATIVE, s.mu_base
         else:
-            pc.assemble_laplacian_matrix(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, s.eta2, self.vol,
-                                         kappa, self.mat_data)
+            form, kappa_base = op.VISCOUS_LAPLACIAN, 0.0
+        asm.assemble_laplacian_matrix(x, y, self.box, C.first, C.count, C.neighbour, C.dwr, s.eta2, self.vol, kappa,
+                                      form, kappa_base, self.roles.body_of, self.mat_data)
         return sp.csr_matrix((self.mat_data[:nnz], C.neighbour[:nnz], C.indptr), shape=(self.count, self.count))

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..sph import integration as integ
-from ..sph import pair_cache as pc
+from ..sph import pairs as pv
 from ..sph import properties
 from ..solvers.base import Scratch, SolverDidNotConverge
 from ..solvers.factory import build_pressure_solver
@@ -40,7 +40,7 @@ class PressureProjection:
         """The incremental projection's predictor carries −∇pⁿ/ρ (Eq. 13 for ∇pⁿ), added to the body force."""
         F, P = self.fields, self.fields.particles
         C = F.pairs
-        pc.gradient(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, P.p, self.gpx, self.gpy)
+        pv.gradient(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, P.p, self.gpx, self.gpy)
         integ.add_pressure_acceleration(self.gpx, self.gpy, F.rho, P.phase, F.gx_eff, F.gy_eff)
 
     def assemble(self, px, py, us, vs, u_old, v_old, dt: float):
@@ -49,10 +49,10 @@ class PressureProjection:
         C = F.pairs
         relaxed = s.divergence_relaxation > dt
         if relaxed:  # ∇·uⁿ too, for the relaxed right side (``_divergence_to_remove``), in the same pass
-            pc.divergence_of_two(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, us, vs,
+            pv.divergence_of_two(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, us, vs,
                                  u_old, v_old, self.div, self.div_rhs)
         else:
-            pc.divergence(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, us, vs, self.div)
+            pv.divergence(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, us, vs, self.div)
         integ.update_number_density(F.psi, self.div, dt, self.psi_star)
         properties.density(F.mass, self.psi_star, P.rest_density, F.chat, s.rho_solid, s.rho_fluid, s.scheme,
                            s.blend_density, self.rho_star)
@@ -104,7 +104,7 @@ class PressureProjection:
         """Eq. (25): uⁿ⁺¹ = u* − Δt ∇p/ρ*, into the particles' velocities."""
         F, P = self.fields, self.fields.particles
         C = F.pairs
-        pc.gradient(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, unknown, self.gpx, self.gpy)
+        pv.gradient(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, unknown, self.gpx, self.gpy)
         integ.correct_velocity(u_free, v_free, self.gpx, self.gpy, self.rho_star, P.phase, dt, P.u, P.v)
 
     def project(self, px, py, us, vs, u_old, v_old, u_free, v_free, dt: float, timer: PhaseTimer) -> None:

@@ -10,7 +10,6 @@ from ..config.models import (BodyForceLimit, BodyMass, CaseConfig, ContactModel,
                              LaplacianNormalisation, OperatorPositions, PressureProjection, ProjectionWeights, Scheme,
                              ViscousForm, ViscousIntegration)
 from ..sph import operators as op
-from ..sph import pair_cache as pc
 from ..sph import properties
 from ..sph.kernels import QUINTIC_SUPPORT
 
@@ -90,7 +89,7 @@ class StepSettings:
         reduced = phys.gravity_form is GravityForm.reduced
         return cls(
             h=num.h, dx=num.dx, support=QUINTIC_SUPPORT * num.h, neighbour_skin=num.neighbor_skin * num.h,
-            eta2=pc.eta_squared(num.h), reynolds=phys.reynolds,
+            eta2=op.eta_squared(num.h), reynolds=phys.reynolds,
             viscous_theta=float(num.viscous_theta),
             incremental_pressure=num.pressure_projection is PressureProjection.incremental,
             divergence_relaxation=num.divergence_relaxation or 0.0,

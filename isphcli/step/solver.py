@@ -19,6 +19,7 @@ from ..cases.builders import Setup
 from ..config.models import CaseConfig
 from ..particles import FLUID, WALL
 from ..sph import integration as integ
+from ..sph import pairs as pv
 from ..sph import operators as op
 from ..solvers.base import Scratch
 from .checks import check_stability
@@ -237,8 +238,8 @@ class StepSolver:
         P, F = self.particles, self.fields
         F.neighbours.update(P.x, P.y)
         div = self.projection.div  # work array of the projection, rewritten before its next read
-        op.divergence(P.x, P.y, self.box, F.neighbours.start, F.neighbours.index, self.settings.h, F.vol, F.a_inv,
-                      P.u, P.v, div)
+        pv.divergence_at(P.x, P.y, self.box, F.neighbours.start, F.neighbours.index, self.settings.h, F.vol, F.a_inv,
+                         P.u, P.v, div)
         fluid = P.phase == FLUID
         if not fluid.any():
             return 0.0, 0.0

@@ -8,7 +8,8 @@ import numpy as np
 
 from ..sph import integration as integ
 from ..sph import operators as op
-from ..sph import pair_cache as pc
+from ..sph import assembly as asm
+from ..sph import pairs as pv
 from ..sph import rigid
 from ..solvers.base import Scratch, SolverDidNotConverge
 from ..solvers.factory import build_viscous_solver
@@ -34,7 +35,7 @@ class ViscousPredictor:
         self.rhs_u, self.rhs_v = np.zeros(n), np.zeros(n)
         self.band_omega = np.zeros(n)  # the body-relative form's Ω of each particle's band (``update_band_rotation``)
         self.previous_dt = np.zeros(1)
-        self.coupling = pc.CouplingMatrix(n)
+        self.coupling = asm.CouplingMatrix(n)
         self.iterations = 0
         self.solver = build_viscous_solver(numerics, scratch, coupled=False)  # None where unused
         self.coupled_solver = build_viscous_solver(numerics, scratch, coupled=True)
@@ -89,12 +90,12 @@ class ViscousPredictor:
         """The stress and body-relative forms' coupling of the components (their 2×2 pair blocks); whether any."""
         F, P, s, R = self.fields, self.fields.particles, self.settings, self.roles
         C, K = F.pairs, self.coupling
-        K.nnz = pc.coupling_row_pointers(C.first, C.count, C.neighbour, F.mu, s.mu_base, s.viscous_form, R.body_of,
+        K.nnz = asm.coupling_row_pointers(C.first, C.count, C.neighbour, F.mu, s.mu_base, s.viscous_form, R.body_of,
                                          R.dirichlet, K.indptr)
         if not K.nnz:
             return False
-        K.ensure(pc.grown_capacity(K.capacity, K.nnz))
-        pc.assemble_coupling(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, s.eta2, F.vol, F.mu, s.mu_base,
+        K.ensure(pv.grown_capacity(K.capacity, K.nnz))
+        asm.assemble_coupling(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, s.eta2, F.vol, F.mu, s.mu_base,
                              s.viscous_form, R.body_of, R.dirichlet, s.viscous_theta, P.u, P.v, K.indptr, K.indices,
                              K.xx, K.xy, K.yy, self.rhs_u, self.rhs_v)
         return True
@@ -111,7 +112,7 @@ class ViscousPredictor:
                              s.viscous_theta, P.u, P.v, F.gx_eff, F.gy_eff, P.u, P.v, px, py, R.wall_axis,
                              R.wall_plane, s.beta_max, self.rhs_u, self.rhs_v)
         if relative:
-            pc.add_band_rotation(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, s.eta2, F.vol, F.mu, s.mu_base,
+            asm.add_band_rotation(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, s.eta2, F.vol, F.mu, s.mu_base,
                                  self.band_omega, R.body_of, R.dirichlet, self.rhs_u, self.rhs_v)
         coupled = (s.stress_form or relative) and self._assemble_coupling(px, py)
         self.us += P.u  # the warm start: uⁿ plus the increment ``_warm_start`` left in us, vs
@@ -143,7 +144,7 @@ class ViscousPredictor:
                 np.subtract(star, now, out=w)
                 w *= theta
                 w += now
-        pc.viscous_force(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, s.eta2, F.vol, F.a_tr, F.mu, s.mu_base,
+        pv.viscous_force(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, s.eta2, F.vol, F.a_tr, F.mu, s.mu_base,
                          s.viscous_form, self.band_omega, R.body_of, wu, wv, R.wall_axis, R.wall_plane, s.beta_max,
                          self.visc_x, self.visc_y)
         for k in np.nonzero(R.held)[0]:

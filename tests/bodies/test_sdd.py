@@ -110,10 +110,10 @@ def test_geometric_body_mass_gives_the_disc_the_mass_of_its_shape():
     plain, m_plain = _disc_masses(8, "particles")
     geometric, m_geo = _disc_masses(8, "geometric")
     # m_i = ρ_s/ψ_i⁰: at D/Δx = 8 the kernel sums make the disc 3 % too large (its weight with it)
-    assert plain.body_volume_ratio[0] == pytest.approx(m_plain.sum() / disc_mass, rel=1e-12)
-    assert abs(plain.body_volume_ratio[0] - 1.0) > 0.02
+    assert plain.fields.body_volume_ratio[0] == pytest.approx(m_plain.sum() / disc_mass, rel=1e-12)
+    assert abs(plain.fields.body_volume_ratio[0] - 1.0) > 0.02
     assert m_geo.sum() == pytest.approx(disc_mass, rel=1e-12)
-    assert np.allclose(m_geo, m_plain / plain.body_volume_ratio[0], rtol=1e-14, atol=0)
+    assert np.allclose(m_geo, m_plain / plain.fields.body_volume_ratio[0], rtol=1e-14, atol=0)
     # only the body's particles change
     fluid = plain.p.phase != 1
     assert np.array_equal(plain.mass[fluid], geometric.mass[fluid])

@@ -63,7 +63,7 @@ FAULTS = (
           "        return float(F.rho.min()) * s.h * s.h * s.reynolds / mu_max",
           "        return None",
           (CHANNEL, STATIC, SDD)),
-    Fault("a sign in the corrected gradient (Eq. 13)", "isphcli/sph/pair_cache.py",
+    Fault("a sign in the corrected gradient (Eq. 13)", "isphcli/sph/pairs.py",
           "c = volume[j] * (f[j] - f[i]) * dwr[k]", "c = volume[j] * (f[i] - f[j]) * dwr[k]",
           (STATIC, CHANNEL, SDD)),
     Fault("the correction tensor left out (Eq. 17)", "isphcli/sph/operators.py",
@@ -94,7 +94,7 @@ FAULTS = (
           "                impulse = c * dt * w / (1.0 + c * dt * (wi + wj))",
           (CONTACT,)),
     Fault("the body-relative form's rotation term dropped", "isphcli/sph/operators.py",
-          "                q = volume_j * excess * lap_k * omega_ij", "                q = 0.0",
+          "            q = volume_j * excess * lap_k * omega_ij", "            q = 0.0",
           ("tests/sph/test_viscous_form.py", ROTATION)),
 )
 
@@ -125,7 +125,12 @@ def run_fault(fault: Fault, work: Path) -> dict:
         shutil.rmtree(tree)
     _copy_tree(tree)
     _apply(tree, fault)
-    env = dict(os.environ, PYTHONPATH=str(tree), NUMBA_CACHE_DIR=str(work / "numba-cache"))
+    # a fresh numba cache for each fault: a kernel's cache entry is keyed by its own file, not by the files of the
+    # inlined pair formulas it was compiled with (sph/operators.py), so a shared cache would run an earlier fault
+    cache = work / "numba-cache"
+    if cache.exists():
+        shutil.rmtree(cache)
+    env = dict(os.environ, PYTHONPATH=str(tree), NUMBA_CACHE_DIR=str(cache))
     t0 = time.perf_counter()
     # the pins are left out and the run stops at its first failure: the test named is then the first physics
     # test, in the order of ``fault.tests``, that the fault breaks
