@@ -2,15 +2,14 @@
 
 import os as _os
 
-# The solver's parallel work runs in numba threads; BLAS threads on top of them only contend (a
-# threaded dot product of a 60,000-vector was measured 600 times slower than a single-threaded one
-# on a loaded 2-core machine). The limit is re-applied with threadpoolctl where the solver starts.
+# The solver's parallel work runs in numba threads; BLAS threads on top of them only contend (docs/results.md,
+# Threads). The limit is re-applied with threadpoolctl where the solver starts.
 for _var in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "OMP_NUM_THREADS"):
     _os.environ.setdefault(_var, "1")
 
 # numba's OpenMP layer first: its threads spin briefly between parallel regions, where the work-queue
-# layer's sleep and are woken for each of the ~20 regions of a step, which made whole runs 1.7-2.5 times
-# slower (docs/method.md, "Threads and reproducibility"). Results are bitwise the same with either layer.
+# layer's sleep and are woken for each of the ~20 regions of a step (measured: docs/results.md, Threads).
+# Results are bitwise the same with either layer.
 # NUMBA_THREADING_LAYER, when set, still decides.
 _os.environ.setdefault("NUMBA_THREADING_LAYER_PRIORITY", "omp tbb workqueue")
 

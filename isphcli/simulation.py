@@ -158,192 +158,247 @@ def run_simulation(
     sample or frame time, else the state at the last sample or frame time before the end, written when the
     steps start to aim at the end between two samples. The record says when: ``final_checkpoint_time``.
     """
-    from .output import checkpoint as ckpt
-
-    setup = setup if setup is not None else build(config)
-    solver = StepSolver(config, setup)
-    P = solver.particles
-    tcfg = config.time
-    end = tcfg.end
-    frames = config.output.particle_frames
-    sink = _Guarded(sink if sink is not None else KeepFrames())
+    loop = _RunLoop(config, setup if setup is not None else build(config),
+                    sink=_Guarded(sink if sink is not None else KeepFrames()), progress=progress,
+                    progress_interval_s=progress_interval_s, should_stop=should_stop, checkpoint_path=checkpoint_path,
+                    checkpoint_every_s=checkpoint_every_s, final_checkpoint=final_checkpoint)
     if resume_from is not None:
+        loop.resume(resume_from)
+    else:
+        loop.start()
+    loop.run()
+    return loop.finish()
+
+
+class _RunLoop:
+    """The state of a run between steps (time, step count, the next sample and frame times, the timings and the
+    final checkpoint's bookkeeping) and the steps of ``run_simulation``: start or resume, step to the end,
+    finish the record."""
+
+    def __init__(self, config: CaseConfig, setup: Setup, *, sink, progress, progress_interval_s, should_stop,
+                 checkpoint_path, checkpoint_every_s, final_checkpoint):
+        self.config = config
+        self.setup = setup
+        self.solver = StepSolver(config, setup)
+        self.sink = sink
+        self.progress = progress
+        self.progress_interval_s = progress_interval_s
+        self.should_stop = should_stop
+        self.checkpoint_path = checkpoint_path
+        self.checkpoint_every_s = checkpoint_every_s
+        self.keep_final = final_checkpoint and checkpoint_path is not None
+        self.final_at = None  # the time of the state in the final checkpoint, once written
+        self.first_projection = self.first_dt_cfl = None
+        self.checkpoint_error = None
+
+    def start(self) -> None:
+        """A run from t = 0: the record, the first sample and frame."""
+        solver, P, tcfg = self.solver, self.solver.particles, self.config.time
+        record = RunRecord(body_names=list(self.setup.bodies.names), particle_phase=P.phase.copy(),
+                           particle_body=P.body.copy())
+        record.attrs.update(self.config.dimensionless_groups())
+        if self.setup.bodies.count:
+            record.attrs["body_volume_ratio"] = [float(r) for r in solver.fields.body_volume_ratio]
+        self.record = record
+        self.t, self.step, self.dt = 0.0, 0, 0.0
+        self.sink.start(record)
+        _sample(record, solver, self.t, solver.time_step(), self.sink)  # a write error here stops the loop at once
+        if self.config.output.particle_frames:
+            _frame(record, solver, self.t, self.sink)
+        self.next_sample = tcfg.interval
+        self.next_frame = tcfg.frame_interval if tcfg.frame_interval else math.inf
+        self.first_step_s = self.second_step_s = None
+        self.wall_before = 0.0
+        self.off_schedule = False
+
+    def resume(self, resume_from) -> None:
+        """A run from a checkpoint (a path, or one already loaded and checked against the config)."""
+        from .output import checkpoint as ckpt
+
         if isinstance(resume_from, ckpt.Checkpoint):
             state = resume_from
         else:
             state = ckpt.load_checkpoint(resume_from)
-            ckpt.check_matches(state, config, resume_from)
-        ckpt.restore_solver(solver, state)
-        record = state.record
+            ckpt.check_matches(state, self.config, resume_from)
+        ckpt.restore_solver(self.solver, state)
+        record = self.record = state.record
         record.status = "running"
         record.attrs["restarts"] = int(record.attrs.get("restarts", 0)) + 1
         loop = state.loop
-        off_schedule = ckpt.off_schedule(state)
-        sink.start(record, resumed=True)
-        t, step, next_sample, next_frame, dt = loop.t, loop.step, loop.next_sample, loop.next_frame, loop.dt
-        first_step_s, second_step_s, wall_before = loop.first_step_s, loop.second_step_s, loop.wall_time_s
-    else:
-        record = RunRecord(body_names=list(setup.bodies.names), particle_phase=P.phase.copy(),
-                           particle_body=P.body.copy())
-        record.attrs.update(config.dimensionless_groups())
-        if setup.bodies.count:
-            record.attrs["body_volume_ratio"] = [float(r) for r in solver.fields.body_volume_ratio]
-        t = 0.0
-        step = 0
-        sink.start(record)
-        _sample(record, solver, t, solver.time_step(), sink)  # a write error here stops the loop at once
-        if frames:
-            _frame(record, solver, t, sink)
-        next_sample = tcfg.interval
-        next_frame = tcfg.frame_interval if tcfg.frame_interval else math.inf
-        first_step_s = second_step_s = None
-        dt = 0.0
-        wall_before = 0.0
-        off_schedule = False
-    first_projection, first_dt_cfl = (loop.first_projection, loop.first_dt_cfl) if resume_from is not None \
-        else (None, None)
-    if first_dt_cfl is not None:  # as the first step projected it, to this config's end (a continued run's)
-        first_projection = (end - 0.0) / first_dt_cfl
-    keep_final = final_checkpoint and checkpoint_path is not None
-    final_at = None  # the time of the state in the final checkpoint, once written
-    wall0 = time.perf_counter()
-    last_report = wall0
-    last_checkpoint = wall0
+        self.off_schedule = ckpt.off_schedule(state)
+        self.sink.start(record, resumed=True)
+        self.t, self.step, self.next_sample, self.next_frame, self.dt = (loop.t, loop.step, loop.next_sample,
+                                                                         loop.next_frame, loop.dt)
+        self.first_step_s, self.second_step_s, self.wall_before = (loop.first_step_s, loop.second_step_s,
+                                                                   loop.wall_time_s)
+        self.first_projection, self.first_dt_cfl = loop.first_projection, loop.first_dt_cfl
+        if self.first_dt_cfl is not None:  # as the first step projected it, to this config's end (a continued run's)
+            self.first_projection = (self.config.time.end - 0.0) / self.first_dt_cfl
 
-    def checkpoint_now():
-        if checkpoint_path is None:
+    # -- checkpoints ------------------------------------------------------------------------------
+    def checkpoint_now(self) -> None:
+        from .output import checkpoint as ckpt
+
+        if self.checkpoint_path is None:
             return
-        loop = ckpt.LoopState(t=t, step=step, next_sample=next_sample, next_frame=next_frame, dt=dt,
-                              wall_time_s=wall_before + time.perf_counter() - wall0, first_step_s=first_step_s,
-                              second_step_s=second_step_s, timer_totals=dict(solver.timer.totals),
-                              first_projection=first_projection, first_dt_cfl=first_dt_cfl,
-                              off_schedule=off_schedule)
-        record.steps = step
-        sink.sync(record)  # the checkpoint counts the frames streamed so far: they must be on disk
+        loop = ckpt.LoopState(t=self.t, step=self.step, next_sample=self.next_sample, next_frame=self.next_frame,
+                              dt=self.dt, wall_time_s=self.wall_before + time.perf_counter() - self.wall0,
+                              first_step_s=self.first_step_s, second_step_s=self.second_step_s,
+                              timer_totals=dict(self.solver.timer.totals), first_projection=self.first_projection,
+                              first_dt_cfl=self.first_dt_cfl, off_schedule=self.off_schedule)
+        self.record.steps = self.step
+        self.sink.sync(self.record)  # the checkpoint counts the frames streamed so far: they must be on disk
         try:
-            ckpt.save_checkpoint(solver, t, step, record, checkpoint_path, loop=loop,
-                                 config_yaml=ckpt.resolved_text(config), config_hash=ckpt.state_hash(config))
+            ckpt.save_checkpoint(self.solver, self.t, self.step, self.record, self.checkpoint_path, loop=loop,
+                                 config_yaml=ckpt.resolved_text(self.config), config_hash=ckpt.state_hash(self.config))
         except OSError as exc:
-            raise _CheckpointUnwritable(checkpoint_path, exc) from exc
+            raise _CheckpointUnwritable(self.checkpoint_path, exc) from exc
 
-    def write_final():
+    def write_final(self):
         """The final checkpoint now; its time, or None (and a note) when it cannot be written: the run goes on."""
         try:
-            checkpoint_now()
+            self.checkpoint_now()
         except _CheckpointUnwritable as exc:
-            record.attrs["final_checkpoint_error"] = str(exc)
+            self.record.attrs["final_checkpoint_error"] = str(exc)
             return None
-        return t
+        return self.t
 
-    def write_failed(what: str, exc: BaseException) -> str:
-        return f"{WRITE_FAILED} {what}: {exc} (t = {t:.6g}, step {step})"
+    def write_failed(self, what: str, exc: BaseException) -> str:
+        return f"{WRITE_FAILED} {what}: {exc} (t = {self.t:.6g}, step {self.step})"
 
-    checkpoint_error = None
-    try:
-        while t < end - TIME_EPS:
-            if sink.error is not None:
-                break
-            if should_stop is not None and should_stop():
-                record.status = "interrupted"
-                if final_at is None:  # else the final checkpoint, at the start of this interval, resumes it
-                    checkpoint_now()
-                break
-            if tcfg.max_steps is not None and step >= tcfg.max_steps:
-                break
-            if not off_schedule and end < min(next_sample, next_frame):
-                # from here the steps aim at the end time between two samples, where a run to a later end
-                # takes other steps: the state a longer run passes through is this one
-                if keep_final:
-                    final_at = write_final()
-                off_schedule = True
-            dt_cfl = solver.time_step()
-            if not (dt_cfl > 0.0 and math.isfinite(dt_cfl)):
-                raise SimulationUnstable(f"time step is {dt_cfl}")
-            target = min(next_sample, next_frame, end)
-            gap = target - t
-            # land on sample times exactly, with equal steps no larger than the CFL step
-            dt = gap / max(1, math.ceil(gap / dt_cfl - 1e-9))
-            if tcfg.max_step_factor is not None:
-                projected = step + (end - t) / dt_cfl
-                if first_projection is None:
-                    first_projection, first_dt_cfl = projected, dt_cfl
-                elif projected > tcfg.max_step_factor * first_projection:
-                    raise SimulationUnstable(
-                        f"the time step collapsed to {dt_cfl:.3g}: {projected:.3g} steps projected, more than "
-                        f"time.max_step_factor = {tcfg.max_step_factor:g} times the {first_projection:.3g} "
-                        f"projected at the first step")
-            ts = time.perf_counter()
-            solver.advance(dt)
-            elapsed_step = time.perf_counter() - ts
-            if first_step_s is None:
-                first_step_s = elapsed_step
-            elif second_step_s is None:
-                second_step_s = elapsed_step
-            step += 1
-            record.steps = step  # so that a sink writing as it goes can say how far the run got
-            t = target if abs(t + dt - target) < TIME_EPS * max(1.0, target) else t + dt
-            if t >= next_sample - TIME_EPS:
-                _sample(record, solver, t, dt, sink)
-                next_sample += tcfg.interval
-            if t >= next_frame - TIME_EPS:
-                if frames:
-                    _frame(record, solver, t, sink)
-                next_frame += tcfg.frame_interval
-            now = time.perf_counter()
-            if progress is not None and now - last_report >= progress_interval_s:
-                last_report = now
-                elapsed = wall_before + now - wall0
-                progress(ProgressInfo(t, end, step, dt, P.count, elapsed, P.count * step / max(elapsed, 1e-12),
-                                      int(solver.projection.iterations)))
-            if checkpoint_every_s is not None and now - last_checkpoint >= checkpoint_every_s \
-                    and sink.error is None and final_at is None:
-                checkpoint_now()
-                last_checkpoint = time.perf_counter()
-        if sink.error is not None:
-            record.status = write_failed("the run file", sink.error)
-            try:  # the sink is not synced (it writes nothing more): the checkpoint counts the frames on disk
-                checkpoint_now()
-            except _CheckpointUnwritable as exc:
-                checkpoint_error = exc
-        elif record.status == "running":
-            record.status = "completed"
-            if keep_final and final_at is None and not off_schedule:
-                final_at = write_final()  # before a last sample or frame off the sampling grid
-    except SimulationUnstable as exc:
-        record.status = f"failed: {exc} (t = {t:.6g}, step {step})"
-    except _CheckpointUnwritable as exc:  # an earlier checkpoint, if any, is whole
-        record.status = write_failed("the checkpoint", exc)
-    except KeyboardInterrupt:
-        record.status = "interrupted"
-    if checkpoint_error is not None:
-        record.status += f"; no checkpoint written: {checkpoint_error}"
-    record.steps = step
-    record.wall_time_s = wall_before + time.perf_counter() - wall0
-    if first_step_s is not None and second_step_s is not None:
-        record.compile_time_s = max(0.0, first_step_s - second_step_s)
-    if (not record.time or record.time[-1] < t - TIME_EPS) and not record.status.startswith("failed"):
-        _sample(record, solver, t, dt, sink)
-    if frames and (not record.frame_time or record.frame_time[-1] < t - TIME_EPS) \
-            and not record.status.startswith("failed"):
-        _frame(record, solver, t, sink)
-    if sink.error is not None and not record.status.startswith("failed"):
-        # the record holds the whole run; a stopped run's checkpoint was written before this last sample
-        record.status = write_failed("the run file", sink.error)
-    record.phase_times_s = dict(solver.timer.totals)
-    if final_at is not None and record.status == "completed":
-        record.attrs["final_checkpoint_time"] = final_at
-    record.attrs.update({
-        "neighbour_builds": solver.nl.builds,
-        "pressure_preconditioner_setups": solver.projection.solver.setups,
-        "pressure_full_matrix_fallbacks": getattr(solver.projection.solver, "full_matrix_fallbacks", 0),
-        "final_time": t,
-        **_thread_attributes(),
-    })
-    if progress is not None:
-        elapsed = record.wall_time_s
-        progress(ProgressInfo(t, end, step, dt, P.count, elapsed, P.count * step / max(elapsed, 1e-12),
-                              int(solver.projection.iterations)))
-    return record
+    # -- stepping ---------------------------------------------------------------------------------
+    def run(self) -> None:
+        """Step to the end (or until stopped), ending with the record's status set."""
+        record, end = self.record, self.config.time.end
+        self.wall0 = self.last_report = self.last_checkpoint = time.perf_counter()
+        try:
+            while self.t < end - TIME_EPS and self._may_go_on():
+                self._advance()
+                self._after_step()
+            if self.sink.error is not None:
+                record.status = self.write_failed("the run file", self.sink.error)
+                try:  # the sink is not synced (it writes nothing more): the checkpoint counts the frames on disk
+                    self.checkpoint_now()
+                except _CheckpointUnwritable as exc:
+                    self.checkpoint_error = exc
+            elif record.status == "running":
+                record.status = "completed"
+                if self.keep_final and self.final_at is None and not self.off_schedule:
+                    self.final_at = self.write_final()  # before a last sample or frame off the sampling grid
+        except SimulationUnstable as exc:
+            record.status = f"failed: {exc} (t = {self.t:.6g}, step {self.step})"
+        except _CheckpointUnwritable as exc:  # an earlier checkpoint, if any, is whole
+            record.status = self.write_failed("the checkpoint", exc)
+        except KeyboardInterrupt:
+            record.status = "interrupted"
+
+    def _may_go_on(self) -> bool:
+        """Whether to take another step: not after a write error, a stop request or ``time.max_steps``. Writes the
+        final checkpoint where the steps start to aim at the end between two samples."""
+        tcfg = self.config.time
+        if self.sink.error is not None:
+            return False
+        if self.should_stop is not None and self.should_stop():
+            self.record.status = "interrupted"
+            if self.final_at is None:  # else the final checkpoint, at the start of this interval, resumes it
+                self.checkpoint_now()
+            return False
+        if tcfg.max_steps is not None and self.step >= tcfg.max_steps:
+            return False
+        if not self.off_schedule and tcfg.end < min(self.next_sample, self.next_frame):
+            # from here the steps aim at the end time between two samples, where a run to a later end
+            # takes other steps: the state a longer run passes through is this one
+            if self.keep_final:
+                self.final_at = self.write_final()
+            self.off_schedule = True
+        return True
+
+    def _advance(self) -> None:
+        """One step, landing on sample and frame times exactly with equal steps no larger than the CFL step."""
+        solver, tcfg, end = self.solver, self.config.time, self.config.time.end
+        dt_cfl = solver.time_step()
+        if not (dt_cfl > 0.0 and math.isfinite(dt_cfl)):
+            raise SimulationUnstable(f"time step is {dt_cfl}")
+        target = min(self.next_sample, self.next_frame, end)
+        gap = target - self.t
+        self.dt = dt = gap / max(1, math.ceil(gap / dt_cfl - 1e-9))
+        if tcfg.max_step_factor is not None:
+            projected = self.step + (end - self.t) / dt_cfl
+            if self.first_projection is None:
+                self.first_projection, self.first_dt_cfl = projected, dt_cfl
+            elif projected > tcfg.max_step_factor * self.first_projection:
+                raise SimulationUnstable(
+                    f"the time step collapsed to {dt_cfl:.3g}: {projected:.3g} steps projected, more than "
+                    f"time.max_step_factor = {tcfg.max_step_factor:g} times the {self.first_projection:.3g} "
+                    f"projected at the first step")
+        started = time.perf_counter()
+        solver.advance(dt)
+        elapsed_step = time.perf_counter() - started
+        if self.first_step_s is None:
+            self.first_step_s = elapsed_step
+        elif self.second_step_s is None:
+            self.second_step_s = elapsed_step
+        self.step += 1
+        self.record.steps = self.step  # so that a sink writing as it goes can say how far the run got
+        t = self.t
+        self.t = target if abs(t + dt - target) < TIME_EPS * max(1.0, target) else t + dt
+
+    def _after_step(self) -> None:
+        """The samples, frames, progress reports and periodic checkpoints due at the new time."""
+        tcfg, record, solver = self.config.time, self.record, self.solver
+        if self.t >= self.next_sample - TIME_EPS:
+            _sample(record, solver, self.t, self.dt, self.sink)
+            self.next_sample += tcfg.interval
+        if self.t >= self.next_frame - TIME_EPS:
+            if self.config.output.particle_frames:
+                _frame(record, solver, self.t, self.sink)
+            self.next_frame += tcfg.frame_interval
+        now = time.perf_counter()
+        if self.progress is not None and now - self.last_report >= self.progress_interval_s:
+            self.last_report = now
+            self._report(self.wall_before + now - self.wall0)
+        if self.checkpoint_every_s is not None and now - self.last_checkpoint >= self.checkpoint_every_s \
+                and self.sink.error is None and self.final_at is None:
+            self.checkpoint_now()
+            self.last_checkpoint = time.perf_counter()
+
+    def _report(self, elapsed: float) -> None:
+        count = self.solver.particles.count
+        self.progress(ProgressInfo(self.t, self.config.time.end, self.step, self.dt, count, elapsed,
+                                   count * self.step / max(elapsed, 1e-12), int(self.solver.projection.iterations)))
+
+    # -- the end ----------------------------------------------------------------------------------
+    def finish(self) -> RunRecord:
+        """The record completed: a last sample and frame at the time reached, the timings and the attributes."""
+        record, solver, t = self.record, self.solver, self.t
+        if self.checkpoint_error is not None:
+            record.status += f"; no checkpoint written: {self.checkpoint_error}"
+        record.steps = self.step
+        record.wall_time_s = self.wall_before + time.perf_counter() - self.wall0
+        if self.first_step_s is not None and self.second_step_s is not None:
+            record.compile_time_s = max(0.0, self.first_step_s - self.second_step_s)
+        failed = record.status.startswith("failed")
+        if (not record.time or record.time[-1] < t - TIME_EPS) and not failed:
+            _sample(record, solver, t, self.dt, self.sink)
+        if self.config.output.particle_frames and (not record.frame_time or record.frame_time[-1] < t - TIME_EPS) \
+                and not failed:
+            _frame(record, solver, t, self.sink)
+        if self.sink.error is not None and not record.status.startswith("failed"):
+            # the record holds the whole run; a stopped run's checkpoint was written before this last sample
+            record.status = self.write_failed("the run file", self.sink.error)
+        record.phase_times_s = dict(solver.timer.totals)
+        if self.final_at is not None and record.status == "completed":
+            record.attrs["final_checkpoint_time"] = self.final_at
+        record.attrs.update({
+            "neighbour_builds": solver.nl.builds,
+            "pressure_preconditioner_setups": solver.projection.solver.setups,
+            "pressure_full_matrix_fallbacks": getattr(solver.projection.solver, "full_matrix_fallbacks", 0),
+            "final_time": t,
+            **_thread_attributes(),
+        })
+        if self.progress is not None:
+            self._report(record.wall_time_s)
+        return record
 
 
 def _thread_attributes() -> dict:
