@@ -115,7 +115,7 @@ def test_geometric_body_mass_gives_the_disc_the_mass_of_its_shape():
     assert m_geo.sum() == pytest.approx(disc_mass, rel=1e-12)
     assert np.allclose(m_geo, m_plain / plain.fields.body_volume_ratio[0], rtol=1e-14, atol=0)
     # only the body's particles change
-    fluid = plain.p.phase != 1
+    fluid = plain.particles.phase != 1
     assert np.array_equal(plain.mass[fluid], geometric.mass[fluid])
 
 
@@ -123,7 +123,7 @@ def test_lattice_fluid_mass_is_the_bulk_particles_mass_everywhere():
     from isphcli.sph.kernels import lattice_number_density
 
     plain, lattice = _solver("sdd", 8), _solver("sdd", 8, numerics__fluid_mass="lattice")
-    fluid = plain.p.phase == 0
+    fluid = plain.particles.phase == 0
     # the paper's m_i = ρ_f/ψ_i⁰ starts every fluid particle at ρ_f; the particles beside the disc, where ψ_i⁰ is
     # not the lattice's, get masses off by several per cent
     assert np.allclose(plain.rho[fluid], 1.0, rtol=1e-13, atol=0)

@@ -191,4 +191,4 @@ def test_the_viscous_warm_start_saves_iterations_and_not_accuracy(monkeypatch):
     print("iterations per step, warm / from uⁿ:", warm_iterations, cold_iterations, "body v", B.v[0], C.v[0])
     assert warm_iterations < 0.85 * cold_iterations
     assert abs(B.v[0] - C.v[0]) < 1e-7 * abs(C.v[0]) and abs(B.ref_y[0] - C.ref_y[0]) < 1e-9
-    assert np.hypot(warm.p.u - cold.p.u, warm.p.v - cold.p.v).max() < 1e-6 * speed
+    assert np.hypot(warm.particles.u - cold.particles.u, warm.particles.v - cold.particles.v).max() < 1e-6 * speed
