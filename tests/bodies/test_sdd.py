@@ -116,7 +116,7 @@ def test_geometric_body_mass_gives_the_disc_the_mass_of_its_shape():
     assert np.allclose(m_geo, m_plain / plain.fields.body_volume_ratio[0], rtol=1e-14, atol=0)
     # only the body's particles change
     fluid = plain.particles.phase != 1
-    assert np.array_equal(plain.mass[fluid], geometric.mass[fluid])
+    assert np.array_equal(plain.fields.mass[fluid], geometric.fields.mass[fluid])
 
 
 def test_lattice_fluid_mass_is_the_bulk_particles_mass_everywhere():
@@ -126,15 +126,15 @@ def test_lattice_fluid_mass_is_the_bulk_particles_mass_everywhere():
     fluid = plain.particles.phase == 0
     # the paper's m_i = ρ_f/ψ_i⁰ starts every fluid particle at ρ_f; the particles beside the disc, where ψ_i⁰ is
     # not the lattice's, get masses off by several per cent
-    assert np.allclose(plain.rho[fluid], 1.0, rtol=1e-13, atol=0)
-    m_bulk = np.median(plain.mass[fluid])
-    assert np.max(np.abs(plain.mass[fluid] / m_bulk - 1.0)) > 0.05
+    assert np.allclose(plain.fields.rho[fluid], 1.0, rtol=1e-13, atol=0)
+    m_bulk = np.median(plain.fields.mass[fluid])
+    assert np.max(np.abs(plain.fields.mass[fluid] / m_bulk - 1.0)) > 0.05
     # the lattice's number density is what the bulk particles of the built case sum (an independent sum)
-    psi_l = lattice_number_density(plain.s.dx, plain.s.h)
+    psi_l = lattice_number_density(plain.settings.dx, plain.settings.h)
     assert 1.0 / m_bulk == pytest.approx(psi_l, rel=1e-12)
-    assert np.all(lattice.mass[fluid] == 1.0 / psi_l)
+    assert np.all(lattice.fields.mass[fluid] == 1.0 / psi_l)
     # the bodies' and walls' masses are the same in both
-    assert np.array_equal(plain.mass[~fluid], lattice.mass[~fluid])
+    assert np.array_equal(plain.fields.mass[~fluid], lattice.fields.mass[~fluid])
 
 
 def test_uniform_body_mass_is_the_shape_s_mass_spread_evenly_wherever_the_body_meets_the_lattice():
