@@ -318,6 +318,13 @@ class Numerics(_Strict):
     pressure_max_iterations: int = _field(
         5000, "iteration cap of the pressure solve; reaching it is an error", ge=1
     )
+    pressure_rebuild_excess: int = _field(
+        30,
+        "when the amg_cg pressure solve rebuilds its AMG hierarchy: once the solves since the last set-up have taken, "
+        "summed, this many iterations more than the fewest of them (about what a set-up costs in iterations); "
+        "0 rebuilds it at every step (docs/method.md, Pressure solve)",
+        ge=0,
+    )
     viscous: ViscousIntegration = _field(
         ViscousIntegration.explicit, "viscous predictor (Eq. 21): explicit (the paper's) or implicit backward Euler"
     )

@@ -1,8 +1,11 @@
 """Conjugate gradients preconditioned by one V-cycle of smoothed-aggregation AMG (pyamg's hierarchy, applied by
 ``multigrid.v_cycle``): the pressure solver of the step (Eq. 24) and a choice for the implicit viscous one.
 
-The hierarchy is kept across steps and rebuilt only when the iteration count has grown, since the matrix changes
-little from one step to the next and a slightly stale preconditioner is still a symmetric positive definite one.
+The hierarchy is kept across steps, since the matrix changes little from one step to the next and a slightly stale
+preconditioner is still a symmetric positive definite one. It is rebuilt once the iterations it has cost above the
+fewest since its set-up add up to about what a set-up costs (``rebuild_excess``, in iterations): a hierarchy
+that ages slowly is kept long, one that ages fast is rebuilt often, and the set-ups never cost more than the
+iterations they save (docs/method.md, Pressure solve).
 """
 
 from __future__ import annotations
@@ -108,28 +111,35 @@ def amg_pcg(matrix, b, x, work, tol, bnorm, max_iter, hierarchy, cycle_work):
 
 
 class AmgCG(FieldByFieldSolver):
-    """AMG-preconditioned conjugate gradients with a kept hierarchy, warm-started, one field at a time."""
+    """AMG-preconditioned conjugate gradients with a kept hierarchy, warm-started, one field at a time.
+
+    ``rebuild_excess``: the hierarchy is rebuilt for the next solve once the solves since its set-up have taken,
+    summed, this many iterations more than the fewest of them (0: a fresh hierarchy for every solve)."""
 
     def __init__(self, name: str, tol: float, max_iter: int, singular: bool, filter_theta: float = 0.2,
-                 scratch: Scratch | None = None):
+                 scratch: Scratch | None = None, rebuild_excess: int = 30):
         super().__init__(name, tol, max_iter, singular, scratch)
         self.filter_theta = filter_theta
+        self.rebuild_excess = rebuild_excess
         self._cycle = None  # the kept AMG hierarchy as a compiled V-cycle (multigrid.VCycle)
-        self._iterations_after_setup = None
+        self._fewest_since_setup = None  # the fewest iterations of a solve since the set-up (None: no solve yet)
+        self._excess_since_setup = 0  # the solves' iterations above that fewest, summed
         self.full_matrix_fallbacks = 0
 
     def checkpoint_state(self) -> tuple[dict, dict]:
-        """The counters and the kept AMG hierarchy as the V-cycle's flat arrays (no Python objects, so a
-        checkpoint holds no pickle)."""
+        """The counters of the rebuild rule and the kept AMG hierarchy as the V-cycle's flat arrays (no Python
+        objects, so a checkpoint holds no pickle)."""
         scalars, _ = super().checkpoint_state()
-        scalars.update(iterations_after_setup=self._iterations_after_setup,
+        scalars.update(iterations_after_setup=self._fewest_since_setup,
+                       excess_iterations_since_setup=self._excess_since_setup,
                        full_matrix_fallbacks=self.full_matrix_fallbacks)
         return scalars, (self._cycle.state_arrays() if self._cycle is not None else {})
 
     def restore_checkpoint_state(self, scalars: dict, arrays: dict) -> None:
         super().restore_checkpoint_state(scalars, arrays)
         self._cycle = VCycle.from_state_arrays(arrays) if arrays else None
-        self._iterations_after_setup = scalars["iterations_after_setup"]
+        self._fewest_since_setup = scalars["iterations_after_setup"]
+        self._excess_since_setup = scalars.get("excess_iterations_since_setup", 0)
         self.full_matrix_fallbacks = scalars.get("full_matrix_fallbacks", 0)
 
     def sets_up_for(self, A: sp.csr_matrix) -> bool:
@@ -175,19 +185,20 @@ class AmgCG(FieldByFieldSolver):
     def _preconditioner(self, A: sp.csr_matrix, force: bool, filtered: bool = True) -> VCycle:
         if force or not self._has_cycle_for(A):
             self._cycle = VCycle(self.amg_hierarchy(A, filtered))
-            self._iterations_after_setup = None
+            self._fewest_since_setup = None
+            self._excess_since_setup = 0
             self.setups += 1
         return self._cycle
 
     def _iterate(self, A, b, x, bnorm):
-        """A hierarchy that has gone stale (iterations up by half) is rebuilt for the next step. A solve that
-        fails is retried from the warm start with a fresh hierarchy on the filtered matrix (unless it had just
-        been built) and then, should that fail too, on the full matrix: the filtered copy can lose the spectral
-        equivalence with A (docs/results.md, Linear solvers). Each try but the last is capped at four times the
-        usual count (200 before the count is known), so that a bad preconditioner costs tens of iterations rather
-        than the whole cap."""
-        usual = self._iterations_after_setup
-        quick = min(self.max_iter, 200 if usual is None else max(50, 4 * usual))
+        """A hierarchy whose iterations above the fewest since its set-up have added up to ``rebuild_excess`` is
+        rebuilt for the next solve (``_count_iterations``). A solve that fails is retried from the warm start with a
+        fresh hierarchy on the filtered matrix (unless it had just been built) and then, should that fail too, on
+        the full matrix: the filtered copy can lose the spectral equivalence with A (docs/results.md, Linear
+        solvers). Each try but the last is capped at four times the fewest count (200 before the count is known),
+        so that a bad preconditioner costs tens of iterations rather than the whole cap."""
+        fewest = self._fewest_since_setup
+        quick = min(self.max_iter, 200 if fewest is None else max(50, 4 * fewest))
         start = self._vectors(x.shape[0])[4]
         start[:] = x
         fresh = not self._has_cycle_for(A)
@@ -203,13 +214,23 @@ class AmgCG(FieldByFieldSolver):
                 its3, rel = self._pcg(A, b, x, bnorm, force_setup=True, filtered=False, max_iter=self.max_iter)
                 its += its3
                 self.full_matrix_fallbacks += 1
-            self._iterations_after_setup = None
-        elif usual is None:
-            self._iterations_after_setup = its
-        elif its > max(1.5 * usual, usual + 4):
-            # the kept hierarchy has gone stale: rebuild it for the next steps
-            self._cycle = None
+            # the count of a retried solve says nothing about the fresh hierarchy: the next solve's sets the fewest
+            self._fewest_since_setup = None
+        else:
+            self._count_iterations(its)
         return its, rel
+
+    def _count_iterations(self, its: int) -> None:
+        """The rebuild rule: with the fewest iterations f since the set-up, a solve of k iterations adds k − f to
+        the excess, and the hierarchy is dropped (rebuilt at the next solve) once the excess reaches
+        ``rebuild_excess``. Integers only, so that the rule is the same on any thread count and after a restart."""
+        if self._fewest_since_setup is None:
+            self._fewest_since_setup = its
+        else:
+            self._fewest_since_setup = min(self._fewest_since_setup, its)
+            self._excess_since_setup += its - self._fewest_since_setup
+        if self._excess_since_setup >= self.rebuild_excess:
+            self._cycle = None
 
     def _pcg(self, A, b, x, bnorm, force_setup, max_iter, filtered=True):
         cycle = self._preconditioner(A, force_setup, filtered)

@@ -28,7 +28,8 @@ def build_pressure_solver(numerics, scratch: Scratch) -> LinearSolver:
     tol, cap = numerics.pressure_tolerance, numerics.pressure_max_iterations
     if numerics.pressure_solver is PressureSolver.jacobi:
         return Jacobi("pressure", tol, cap, singular=True, scratch=scratch)
-    return AmgCG("pressure", tol, cap, singular=True, scratch=scratch)
+    return AmgCG("pressure", tol, cap, singular=True, scratch=scratch,
+                 rebuild_excess=numerics.pressure_rebuild_excess)
 
 
 def build_viscous_solver(numerics, scratch: Scratch, coupled: bool) -> LinearSolver | None:

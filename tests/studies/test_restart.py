@@ -41,8 +41,17 @@ def _shear_incremental():
                 output__particle_frames=True, time__frame_interval=0.2, numerics__pressure_projection="incremental")
 
 
-@pytest.mark.parametrize("make", [_config, _touching_discs, _shear_incremental],
-                         ids=["sdd_implicit", "ddd_explicit_contact", "sdr_incremental"])
+def _frequent_rebuilds():
+    # a pressure hierarchy rebuilt after one excess iteration, in a shear flow whose pressure iterations grow and
+    # fall from step to step: rebuilds before and after the checkpoint, the rule's counters (the fewest
+    # iterations, the excess) carried across it
+    return load("sdr", numerics__resolution=8, numerics__viscous="implicit", time__end=0.4, time__interval=0.05,
+                output__particle_frames=True, time__frame_interval=0.2, numerics__pressure_projection="incremental",
+                numerics__pressure_rebuild_excess=1)
+
+
+@pytest.mark.parametrize("make", [_config, _touching_discs, _shear_incremental, _frequent_rebuilds],
+                         ids=["sdd_implicit", "ddd_explicit_contact", "sdr_incremental", "sdd_frequent_rebuilds"])
 def test_restart_is_bitwise_equal_to_an_uninterrupted_run(tmp_path, make):
     cfg = make()
     full = run_simulation(cfg)
@@ -53,11 +62,14 @@ def test_restart_is_bitwise_equal_to_an_uninterrupted_run(tmp_path, make):
     first = run_simulation(cfg, checkpoint_path=path, progress=lambda info: seen.__setitem__(0, info.step),
                            progress_interval_s=0.0, should_stop=lambda: seen[0] >= n // 2)
     assert first.status == "interrupted" and first.steps == n // 2 and path.exists()
+    setups_at_checkpoint = ckpt.load_checkpoint(path).solver_state["pressure"][0]["setups"]
     resumed = run_simulation(cfg, resume_from=path)
     if cfg.contact.model.value != "none":
         assert full.contact_steps[-1] == full.steps  # the contact force acted in every step
     assert resumed.status == "completed" and resumed.steps == n
     assert resumed.attrs["restarts"] == 1
+    if make is _frequent_rebuilds:
+        assert 1 < setups_at_checkpoint < resumed.attrs["pressure_preconditioner_setups"]
     for name in SERIES:
         a, b = np.asarray(getattr(full, name)), np.asarray(getattr(resumed, name))
         assert a.shape == b.shape and np.array_equal(a, b, equal_nan=True), name
