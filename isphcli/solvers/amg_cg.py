@@ -4,8 +4,8 @@
 The hierarchy is kept across steps, since the matrix changes little from one step to the next and a slightly stale
 preconditioner is still a symmetric positive definite one. It is rebuilt once the iterations it has cost above the
 fewest since its set-up add up to about what a set-up costs (``rebuild_excess``, in iterations): a hierarchy
-that ages slowly is kept long, one that ages fast is rebuilt often, and the set-ups never cost more than the
-iterations they save (docs/method.md, Pressure solve).
+that ages slowly is kept long, one that ages fast is rebuilt often, and a set-up is bought only once the aged
+hierarchy has cost about as much (docs/method.md, Pressure solve).
 """
 
 from __future__ import annotations
@@ -130,6 +130,7 @@ class AmgCG(FieldByFieldSolver):
         """The counters of the rebuild rule and the kept AMG hierarchy as the V-cycle's flat arrays (no Python
         objects, so a checkpoint holds no pickle)."""
         scalars, _ = super().checkpoint_state()
+        # the fewest count keeps the key of the count it replaced, so that earlier checkpoints resume
         scalars.update(iterations_after_setup=self._fewest_since_setup,
                        excess_iterations_since_setup=self._excess_since_setup,
                        full_matrix_fallbacks=self.full_matrix_fallbacks)
