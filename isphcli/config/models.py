@@ -101,6 +101,7 @@ class OperatorPositions(str, Enum):
 class PressureProjection(str, Enum):
     total = "total"
     incremental = "incremental"
+    incremental_total = "incremental_total"
 
 
 class LaplacianNormalisation(str, Enum):
@@ -301,8 +302,10 @@ class Numerics(_Strict):
         "'total': the predictor carries no pressure and Eq. (24) is solved for p^{n+1} (the paper's); "
         "'incremental': the predictor carries −∇pⁿ/ρ and Eq. (24) is solved for the increment p^{n+1} − pⁿ, "
         "so that a steady flow no longer depends on the time step; for steady flows only: an unsteady one drifts "
-        "further from the converged result as the step shrinks; needs viscous 'implicit' (docs/method.md, "
-        "Pressure projection)",
+        "further from the converged result as the step shrinks; 'incremental_total': the predictor carries "
+        "−∇pⁿ/ρ as in 'incremental', but Eq. (24) is solved for the whole p^{n+1} from ∇·(u* + Δt ∇pⁿ/ρ) and the "
+        "correction uses ∇(p^{n+1} − pⁿ), so that nothing of pⁿ is carried into p^{n+1} and the result converges as "
+        "the step shrinks; both incremental forms need viscous 'implicit' (docs/method.md, Pressure projection)",
     )
     divergence_relaxation: float | None = _field(
         None,
@@ -405,11 +408,13 @@ class Numerics(_Strict):
 
     @model_validator(mode="after")
     def _incremental_projection_is_implicit(self):
-        if self.pressure_projection is PressureProjection.incremental and self.viscous is ViscousIntegration.explicit:
+        incremental = (PressureProjection.incremental, PressureProjection.incremental_total)
+        if self.pressure_projection in incremental and self.viscous is ViscousIntegration.explicit:
             raise ValueError(
-                "numerics.pressure_projection: 'incremental' needs numerics.viscous: implicit (with the explicit "
-                "predictor it goes unstable after a few thousand steps: docs/method.md, Pressure projection); "
-                "allowed: viscous 'implicit' with 'incremental', or pressure_projection 'total'"
+                f"numerics.pressure_projection: '{self.pressure_projection.value}' needs numerics.viscous: implicit "
+                "(with the explicit predictor the incremental projection goes unstable after a few thousand steps: "
+                "docs/method.md, Pressure projection); allowed: viscous 'implicit' with 'incremental' or "
+                "'incremental_total', or pressure_projection 'total'"
             )
         return self
 

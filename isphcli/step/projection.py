@@ -31,6 +31,9 @@ class PressureProjection:
         # only the options that use them hold these (8 bytes per particle each)
         self.div_rhs = np.zeros(n) if s.divergence_relaxation > 0.0 else np.zeros(0)
         self.p_increment = np.zeros(n if s.incremental_pressure else 0)
+        # 'incremental_total': u* with the old pressure's acceleration given back, whose divergence p^{n+1} removes
+        self.u_given_back = np.zeros(n if s.total_pressure_solve else 0)
+        self.v_given_back = np.zeros(n if s.total_pressure_solve else 0)
         self.p_previous = np.zeros(n)
         self.solver = build_pressure_solver(numerics, scratch)
         self.iterations = 0
@@ -47,6 +50,8 @@ class PressureProjection:
         """Eqs. (22), (23) and the matrix and right side of Eq. (24) for the predicted velocity us, vs."""
         F, P, s = self.fields, self.fields.particles, self.settings
         C = F.pairs
+        if s.total_pressure_solve:
+            us, vs = self._old_pressure_given_back(us, vs, dt)
         relaxed = s.divergence_relaxation > dt
         if relaxed:  # ∇·uⁿ too, for the relaxed right side (``_divergence_to_remove``), in the same pass
             pv.divergence_of_two(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, us, vs,
@@ -61,6 +66,17 @@ class PressureProjection:
         integ.pressure_rhs(self._divergence_to_remove(dt) if relaxed else self.div, F.vol, F.a_tr, dt, self.rhs)
         return matrix
 
+    def _old_pressure_given_back(self, us, vs, dt):
+        """u* + Δt ∇pⁿ/ρ: the predictor's velocity without the old pressure's acceleration (explicitly; the implicit
+        solve smoothed it), so that Eq. (24) gives the whole p^{n+1} and carries nothing of pⁿ over
+        (docs/method.md, Pressure projection). ``gpx``, ``gpy`` still hold ∇pⁿ of ``add_old_pressure_gradient``."""
+        F, P = self.fields, self.fields.particles
+        integ.correct_velocity(us, vs, self.gpx, self.gpy, F.rho, P.phase, -dt, self.u_given_back, self.v_given_back)
+        # walls and held bodies keep the velocity they were given
+        np.copyto(self.u_given_back, us, where=F.roles.dirichlet)
+        np.copyto(self.v_given_back, vs, where=F.roles.dirichlet)
+        return self.u_given_back, self.v_given_back
+
     def _divergence_to_remove(self, dt):
         """With a relaxation time τ > Δt, the right side of Eq. (24): ∇·u* − (1 − Δt/τ) ∇·uⁿ, the step's own change
         in full and the divergence uⁿ already has at the rate 1/τ (docs/method.md, Divergence relaxation), from
@@ -72,9 +88,11 @@ class PressureProjection:
 
     def solve(self, matrix, px, py):
         """Eq. (24), warm-started from the linear extrapolation 2pⁿ − pⁿ⁻¹ of the last two pressures (the
-        increment's from pⁿ − pⁿ⁻¹, the last increment). Returns the solved field (p or its increment)."""
+        increment's from pⁿ − pⁿ⁻¹, the last increment). Returns the field the correction takes: p, or the
+        increment (solved for with 'incremental', p^{n+1} − pⁿ with 'incremental_total')."""
         F, P = self.fields, self.fields.particles
-        incremental = self.settings.incremental_pressure
+        total_solve = self.settings.total_pressure_solve
+        incremental = self.settings.incremental_pressure and not total_solve
         unknown = self.p_increment if incremental else P.p
         if incremental:
             np.subtract(P.p, self.p_previous, out=unknown)
@@ -98,6 +116,9 @@ class PressureProjection:
                 F.pairs.restore_kernel_gradients(px, py, F.box, self.settings.h)
         if incremental:
             P.p += unknown
+        elif total_solve:  # the predictor carried ∇pⁿ: the correction takes the increment p^{n+1} − pⁿ
+            np.subtract(P.p, self.p_previous, out=self.p_increment)
+            return self.p_increment
         return unknown
 
     def correct(self, px, py, unknown, u_free, v_free, dt: float) -> None:

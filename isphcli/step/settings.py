@@ -44,7 +44,8 @@ class StepSettings:
     eta2: float  # η² of the Laplacian factor (Eq. 15)
     reynolds: float
     viscous_theta: float
-    incremental_pressure: bool
+    incremental_pressure: bool  # the predictor carries −∇pⁿ/ρ ('incremental' and 'incremental_total')
+    total_pressure_solve: bool  # 'incremental_total': Eq. (24) solved for p^{n+1} itself, not its increment
     divergence_relaxation: float  # τ of numerics.divergence_relaxation; 0: Eq. (24) as written
     gx: float
     gy: float
@@ -91,7 +92,9 @@ class StepSettings:
             h=num.h, dx=num.dx, support=QUINTIC_SUPPORT * num.h, neighbour_skin=num.neighbor_skin * num.h,
             eta2=op.eta_squared(num.h), reynolds=phys.reynolds,
             viscous_theta=float(num.viscous_theta),
-            incremental_pressure=num.pressure_projection is PressureProjection.incremental,
+            incremental_pressure=num.pressure_projection in (PressureProjection.incremental,
+                                                             PressureProjection.incremental_total),
+            total_pressure_solve=num.pressure_projection is PressureProjection.incremental_total,
             divergence_relaxation=num.divergence_relaxation or 0.0,
             gx=gx, gy=gy, reduced_gravity=reduced,
             reduce_x=reduced and not config.domain.periodic_x, reduce_y=reduced and not config.domain.periodic_y,

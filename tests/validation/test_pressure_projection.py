@@ -57,3 +57,49 @@ def test_the_incremental_projection_is_refused_with_the_explicit_predictor():
     with pytest.raises(ValueError, match="needs numerics.viscous: implicit"):
         load("sdr", numerics__viscous="explicit")
     assert load("sdr").numerics.viscous.value == "implicit"  # the shipped config names it
+
+
+INCREMENTAL_TOTAL = {"numerics__pressure_projection": "incremental_total", "numerics__viscous": "implicit"}
+
+
+def test_the_incremental_predictor_with_the_total_solve_is_refused_with_the_explicit_predictor():
+    from .runner import load
+
+    with pytest.raises(ValueError, match="needs numerics.viscous: implicit"):
+        load("sdr", numerics__viscous="explicit", numerics__pressure_projection="incremental_total")
+
+
+def test_hydrostatic_box_is_exact_with_the_incremental_predictor_and_the_total_solve():
+    rec = run("hydrostatic", physics__gravity_form="reduced", time__end=0.1, **INCREMENTAL_TOTAL)
+    fluid = rec.particle_phase == 0
+    assert np.hypot(rec.particle_u[-1], rec.particle_v[-1]).max() < 1e-12
+    slope = np.polyfit(rec.particle_y[-1][fluid], rec.particle_p[-1][fluid], 1)[0]
+    assert slope == pytest.approx(-1.0, abs=1e-10)
+
+
+def test_the_old_pressure_is_given_back_to_the_divergence_of_the_total_solve():
+    """'incremental_total' solves Eq. (24) for p^{n+1} from ∇·(u* + Δt ∇pⁿ/ρ): u* with the predictor's old-pressure
+    acceleration given back on the moving particles, walls keeping their velocity."""
+    from isphcli.cases.builders import build
+    from isphcli.particles import WALL
+    from isphcli.step import StepSolver
+    from .runner import load
+
+    cfg = load("sdd", numerics__resolution=8, domain__width=4.0, domain__height=8.0, bodies__0__center=[2.0, 5.0],
+               output__particle_frames=False, **INCREMENTAL_TOTAL)
+    solver = StepSolver(cfg, build(cfg))
+    for _ in range(2):
+        solver.advance(solver.time_step())
+    dt = solver.time_step()
+    solver.predict(dt)
+    V, Q, F, P = solver.viscous, solver.projection, solver.fields, solver.particles
+    assert np.abs(P.p).max() > 0.0 and np.abs(Q.gpx).max() > 0.0
+    moving = P.phase != WALL
+    u, v = (w.copy() for w in Q._old_pressure_given_back(V.us, V.vs, dt))
+    np.testing.assert_allclose(u[moving], (V.us + dt * Q.gpx / F.rho)[moving], rtol=1e-14, atol=1e-14)
+    np.testing.assert_allclose(v[moving], (V.vs + dt * Q.gpy / F.rho)[moving], rtol=1e-14, atol=1e-14)
+    assert np.array_equal(u[~moving], V.us[~moving]) and np.array_equal(v[~moving], V.vs[~moving])
+    # the step solves for the whole pressure and corrects with its increment
+    p_old = P.p.copy()
+    solver.advance(dt)
+    np.testing.assert_array_equal(Q.p_increment, P.p - p_old)
