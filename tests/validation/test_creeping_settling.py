@@ -17,8 +17,8 @@ pytestmark = pytest.mark.validation  # an exact value at the cheapest resolution
 SHORT_BOX = dict(domain__height=16.0, bodies__0__center=[4.0, 8.0], time__end=2.0)
 
 
-def _speed_error(resolution, form="stress"):
-    overrides = dict(numerics__resolution=resolution, numerics__viscous_form=form, **SHORT_BOX)
+def _speed_error(resolution, form="stress", **more):
+    overrides = dict(numerics__resolution=resolution, numerics__viscous_form=form, **SHORT_BOX, **more)
     record = run("sdd_creeping", **overrides)
     speed = -float(record.body_v[-1][0])
     stokes = stokes_settling_speed(load("sdd_creeping", **overrides).model_dump(mode="json"))
@@ -49,3 +49,18 @@ def test_the_body_relative_form_settles_closer_to_the_stokes_speed_than_the_stre
     assert 0.0 < fine < coarse < 0.03 and fine < 0.025
     for res in (8, 12):
         assert speed_errors["body_relative", res] < 0.6 * speed_errors["stress", res]
+
+
+@pytest.mark.slow
+def test_the_settling_speed_converges_in_the_step_with_the_incremental_predictor_and_the_total_solve():
+    """With numerics.pressure_projection 'incremental_total' nothing of pⁿ is carried into p^{n+1}: the speed's
+    changes shrink as the step halves (docs/results.md, The body-relative form of the viscous term, what acts per
+    step). At D/Δx = 10 in the 8 × 32 box the changes of 'incremental' grow; here, at D/Δx = 8 to t = 2, they do not
+    yet (−0.79, −0.65 points), so only the option's own convergence is checked."""
+    errors = [_speed_error(8, "body_relative", numerics__dt_max=dt, numerics__pressure_projection="incremental_total")
+              for dt in (0.05, 0.025, 0.0125)]
+    changes = [fine - coarse for coarse, fine in zip(errors, errors[1:])]
+    print("\nincremental_total: " + ", ".join(f"{e:+.3%}" for e in errors))
+    # measured: +13.21, +9.29, +6.55 % (changes −3.92, −2.74: a factor 0.70, observed order 0.52)
+    assert errors[0] > errors[1] > errors[2] > 0.0
+    assert abs(changes[1]) < 0.8 * abs(changes[0])
