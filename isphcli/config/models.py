@@ -304,8 +304,9 @@ class Numerics(_Strict):
         "so that a steady flow no longer depends on the time step; for steady flows only: an unsteady one drifts "
         "further from the converged result as the step shrinks; 'incremental_total': the predictor carries "
         "−∇pⁿ/ρ as in 'incremental', but Eq. (24) is solved for the whole p^{n+1} from ∇·(u* + Δt ∇pⁿ/ρ) and the "
-        "correction uses ∇(p^{n+1} − pⁿ), so that nothing of pⁿ is carried into p^{n+1} and the result converges as "
-        "the step shrinks; both incremental forms need viscous 'implicit' (docs/method.md, Pressure projection)",
+        "correction uses ∇(p^{n+1} − pⁿ), so that pⁿ is not carried into p^{n+1} through the mismatch of the "
+        "Laplacian and ∇·∇ and a time-step series converges (slowly); both incremental forms need viscous "
+        "'implicit' (docs/method.md, Pressure projection)",
     )
     divergence_relaxation: float | None = _field(
         None,

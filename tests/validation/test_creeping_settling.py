@@ -53,7 +53,7 @@ def test_the_body_relative_form_settles_closer_to_the_stokes_speed_than_the_stre
 
 @pytest.mark.slow
 def test_the_settling_speed_converges_in_the_step_with_the_incremental_predictor_and_the_total_solve():
-    """With numerics.pressure_projection 'incremental_total' nothing of pⁿ is carried into p^{n+1}: the speed's
+    """With numerics.pressure_projection 'incremental_total' pⁿ is not carried into p^{n+1}: the speed's
     changes shrink as the step halves (docs/results.md, The body-relative form of the viscous term, what acts per
     step). At D/Δx = 10 in the 8 × 32 box the changes of 'incremental' grow; here, at D/Δx = 8 to t = 2, they do not
     yet (−0.79, −0.65 points), so only the option's own convergence is checked."""
