@@ -326,15 +326,6 @@ def divergence_of_two(x, y, box, start, count, neighbour, dwr, volume, a_inv, u_
                                    u_b, v_b)
 
 
-def divergence_at(x, y, box, start, index, h, volume, a_inv, u, v, div) -> None:
-    """``divergence`` at positions the step's cache was not filled at (the diagnostics' r^n), over a cache of its
-    own filled from the neighbour list (``start``, ``index``); allocates, so it stays outside the time step."""
-    n = x.shape[0]
-    cache = PairCache(n)
-    cache.fill(x, y, box, start, index, h, np.zeros(n), np.empty(n), np.empty(n))
-    divergence(x, y, box, cache.first, cache.count, cache.neighbour, cache.dwr, volume, a_inv, u, v, div)
-
-
 @dataclass
 class ParticleOperators:
     """The operators at fixed positions, on fields: the neighbour list, a filled ``PairCache``, ψ and ĉ (Eq. 6, self

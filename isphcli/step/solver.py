@@ -233,13 +233,17 @@ class StepSolver:
 
     def divergence_max_mean(self) -> tuple[float, float]:
         """The largest and the mean |∇·u| over the fluid particles at rⁿ⁺¹, from one divergence pass. The
-        neighbour list is brought up to date at rⁿ⁺¹, as the next step's first stage does at the same positions:
-        the step's results do not depend on whether a sample was taken."""
-        P, F = self.particles, self.fields
-        F.neighbours.update(P.x, P.y)
-        div = self.projection.div  # work array of the projection, rewritten before its next read
-        pv.divergence_at(P.x, P.y, self.box, F.neighbours.start, F.neighbours.index, self.settings.h, F.vol, F.a_inv,
-                         P.u, P.v, div)
+        neighbour list is brought up to date at rⁿ⁺¹, as the next step's first stage does at the same positions,
+        and the step's own pair cache is filled there: the next step fills it afresh at its operator positions
+        before reading it, so the step's results do not depend on whether a sample was taken, and no second cache
+        is held."""
+        P, F, R = self.particles, self.fields, self.projection
+        nl, C = F.neighbours, F.pairs
+        nl.update(P.x, P.y)
+        # ψ and ĉ at rⁿ⁺¹ go to the projection's work arrays, which its next assembly writes before reading
+        C.fill(P.x, P.y, self.box, nl.start, nl.index, self.settings.h, F.colour, R.psi_star, R.kappa)
+        div = R.div  # work array of the projection, rewritten before its next read
+        pv.divergence(P.x, P.y, self.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, P.u, P.v, div)
         fluid = P.phase == FLUID
         if not fluid.any():
             return 0.0, 0.0

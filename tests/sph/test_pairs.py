@@ -75,10 +75,6 @@ def test_the_fused_and_paired_passes_are_the_separate_ones_bitwise(make_lattice,
     da, db = np.empty(N), np.empty(N)
     pv.divergence_of_two(x, y, box, *C.rows, C.dwr, ops.volume, ops.a_inv, F["u"], F["v"], F["f"], F["u"], da, db)
     assert np.array_equal(da, ops.divergence(F["u"], F["v"])) and np.array_equal(db, ops.divergence(F["f"], F["u"]))
-    d_at = np.empty(N)
-    nl = ops.neighbours
-    pv.divergence_at(x, y, box, nl.start, nl.index, ops.h, ops.volume, ops.a_inv, F["u"], F["v"], d_at)
-    assert np.array_equal(d_at, da)
 
 
 @pytest.mark.parametrize("form", [op.VISCOUS_LAPLACIAN, op.VISCOUS_STRESS, op.VISCOUS_BODY_RELATIVE])
