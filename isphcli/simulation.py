@@ -8,6 +8,7 @@ and the sweeps.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from typing import Callable
@@ -49,6 +50,11 @@ def describe_setup(config: CaseConfig, setup: Setup | None = None) -> dict:
     }
 
 
+# the record's series of each snapshot field, where their names differ
+_RECORD_SERIES_OF = {"contact_fx": "body_contact_fx", "contact_fy": "body_contact_fy",
+                     "contact_torque": "body_contact_torque"}
+
+
 def _sample(record: RunRecord, solver: StepSolver, t: float, dt: float, sink: FrameSink) -> None:
     B = solver.bodies
     snap = solver.snapshot()
@@ -60,22 +66,9 @@ def _sample(record: RunRecord, solver: StepSolver, t: float, dt: float, sink: Fr
     record.body_v.append(B.v.copy())
     record.body_omega.append(B.omega.copy())
     record.body_theta.append(B.theta.copy())
-    record.body_fx.append(snap.body_fx)
-    record.body_fy.append(snap.body_fy)
-    record.body_torque.append(snap.body_torque)
-    record.body_contact_fx.append(snap.contact_fx)
-    record.body_contact_fy.append(snap.contact_fy)
-    record.body_contact_torque.append(snap.contact_torque)
-    record.body_gap.append(snap.body_gap)
-    record.body_wall_gap.append(snap.body_wall_gap)
     record.dt.append(dt)
-    record.pressure_iterations.append(snap.pressure_iterations)
-    record.pressure_residual.append(snap.pressure_residual)
-    record.viscous_iterations.append(snap.viscous_iterations)
-    record.kinetic_energy.append(snap.kinetic_energy)
-    record.max_divergence.append(snap.max_divergence)
-    record.mean_divergence.append(snap.mean_divergence)
-    record.contact_steps.append(snap.contact_steps)
+    for field in dataclasses.fields(snap):
+        getattr(record, _RECORD_SERIES_OF.get(field.name, field.name)).append(getattr(snap, field.name))
     sink.sample(record)
 
 

@@ -42,6 +42,15 @@ def mark_above_typical(ratio, log_sum, counted, relative, mark):
     return count
 
 
+@njit(cache=True, inline="always")
+def _off_diagonal_magnitude(data, indptr, i):
+    """Σ |a_ij| over row i's off-diagonal entries (the diagonal is stored first in each row)."""
+    off = 0.0
+    for k in range(indptr[i] + 1, indptr[i + 1]):
+        off += abs(data[k])
+    return off
+
+
 @njit(cache=True)
 def stiff_rows(data, indptr, relative, ratio, mark):
     """Mark the rows dominated by their coupling far more than the typical row: the ratio of a row's
@@ -52,9 +61,7 @@ def stiff_rows(data, indptr, relative, ratio, mark):
     log_sum = 0.0
     counted = 0
     for i in range(indptr.shape[0] - 1):
-        off = 0.0
-        for k in range(indptr[i] + 1, indptr[i + 1]):
-            off += abs(data[k])
+        off = _off_diagonal_magnitude(data, indptr, i)
         lg, c = _store_row_ratio(i, off, data[indptr[i]] - off, ratio)
         log_sum += lg
         counted += c
@@ -68,9 +75,7 @@ def coupled_stiff_rows(data, indptr, c_ptr, cxx, cyy, relative, ratio, mark):
     log_sum = 0.0
     counted = 0
     for i in range(indptr.shape[0] - 1):
-        off = 0.0
-        for k in range(indptr[i] + 1, indptr[i + 1]):
-            off += abs(data[k])
+        off = _off_diagonal_magnitude(data, indptr, i)
         excess = data[indptr[i]] - off
         for k in range(c_ptr[i] + 1, c_ptr[i + 1]):
             off += 0.5 * (abs(cxx[k]) + abs(cyy[k]))
