@@ -13,6 +13,7 @@ test_creeping_settling.py. ``pytest -m validation`` runs them all; the runs of m
 from __future__ import annotations
 
 import csv
+import math
 
 import numpy as np
 import pytest
@@ -112,8 +113,10 @@ def test_the_ellipse_settles_at_xias_terminal_speed_within_the_resolution_error_
     A/Δx = 8, as the body nears the bottom): 0 to +7.5 %."""
     assert xia["ref_terminal_speed_cm_s"] == XIA2009_SED_EVENTS["terminal_speed_cm_s"]
     difference = xia["terminal_speed_cm_s"] / XIA2009_SED_EVENTS["terminal_speed_cm_s"] - 1.0
-    # the report writes 6 significant digits: 1.37354 cm/s carries up to 5e-6 of rounding, 4e-6 in the difference
-    assert difference == pytest.approx(xia["terminal_speed_difference"], abs=5e-6)
+    # the report writes 6 significant digits: the speed read back carries up to half a unit of its last digit
+    speed = xia["terminal_speed_cm_s"]
+    rounding = 0.5 * 10.0 ** (math.floor(math.log10(speed)) - 5) / XIA2009_SED_EVENTS["terminal_speed_cm_s"]
+    assert difference == pytest.approx(xia["terminal_speed_difference"], abs=rounding)
     assert 0.0 < difference < 0.075
     assert 0.99 < xia["terminal_speed_change"] < 1.01  # steady over the window
 
