@@ -1,0 +1,1 @@
+"""Three-dimensional counterparts of the SPH core."""
