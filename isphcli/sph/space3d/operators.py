@@ -14,7 +14,7 @@ from .kernels import cubic_w, quintic_w
 
 __all__ = ["DIM", "ETA2_FACTOR", "SINGULAR_DETERMINANT", "add_tensor_terms", "corrected", "density_and_colour_pair",
            "density_and_colour_self", "eta_squared", "harmonic_mean", "laplacian_factor", "laplacian_scale",
-           "store_inverse", "viscous_pair"]
+           "store_inverse", "viscous_pair", "wall_extrapolation"]
 
 DIM = 3
 
@@ -98,8 +98,32 @@ def laplacian_scale(a_trace_i):
 
 
 @njit(cache=True, inline="always")
-def viscous_pair(volume_j, mu_i, mu_j, lap_k, du, dv, dw):
+def wall_extrapolation(xi, yi, zi, xj, yj, zj, wall_axis_j, wall_plane_j, beta_max):
+    """Morris-type factor β for a pair (i off the wall, j a wall particle), the 2-D ``sph.operators``' rule with
+    a third axis: the wall particle carries u_w − (d_j/d_i)(u_i − u_w), extrapolated through its wall's plane
+    (axis ``wall_axis_j``, at ``wall_plane_j``), so that u_i − u_j = β (u_i − u_w) with
+    β = min(β_max, 1 + d_j/d_i). β = 1 for any other pair. Walls lie on non-periodic axes, so the raw
+    coordinates give the distances."""
+    if wall_axis_j < 0:
+        return 1.0
+    if wall_axis_j == 0:
+        di = abs(xi - wall_plane_j)
+        dj = abs(xj - wall_plane_j)
+    elif wall_axis_j == 1:
+        di = abs(yi - wall_plane_j)
+        dj = abs(yj - wall_plane_j)
+    else:
+        di = abs(zi - wall_plane_j)
+        dj = abs(zj - wall_plane_j)
+    if di <= 0.0:
+        return beta_max
+    return min(beta_max, 1.0 + dj / di)
+
+
+@njit(cache=True, inline="always")
+def viscous_pair(volume_j, mu_i, mu_j, lap_k, beta, du, dv, dw):
     """One pair's term of the viscous force of Eq. (14) in the Laplacian form, before the 2d/tr a_i scale:
-    V_j μ_ij F_ij u_ij, componentwise (u, v, w), μ_ij the harmonic mean of Eq. (16)."""
-    c = volume_j * harmonic_mean(mu_i, mu_j) * lap_k
+    V_j μ_ij F_ij β u_ij, componentwise (u, v, w), μ_ij the harmonic mean of Eq. (16), β the wall extrapolation
+    (``wall_extrapolation``; 1 off the walls)."""
+    c = volume_j * harmonic_mean(mu_i, mu_j) * lap_k * beta
     return c * du, c * dv, c * dw
