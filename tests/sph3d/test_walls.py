@@ -68,7 +68,7 @@ def test_wall_extrapolation_reproduces_plane_couette_flow():
     wall particle carries the linear profile extrapolated through its plane, and the viscous force at the fluid
     particles is what the walls' volumes leave: the outer wall layers' supports are truncated, so their V_j = 1/ψ_j
     is not the lattice's and the Laplacian form's pair sum of a linear field does not cancel. Measured: largest
-    |f| h/(μU/H²) 4.0e-4 (2-D, the same lattice and walls: 5.4e-4); with plain wall particles (β_max = 1) 0.45
+    |f| h/(μU/H²) 4.0e-4 (2-D, the same lattice and walls: 5.4e-4); with plain wall particles (β_max = 1) 0.48
     (2-D: 0.48). Bands: below 4.9e-4 (the measured value plus a fifth), and plain walls more than 100 times
     worse."""
     n, dx = 12, 1.0 / 12
@@ -228,9 +228,10 @@ def duct_error(n):
 def test_square_duct_poiseuille_converges_at_second_order():
     """8, 12, 16 and 20 particles across. Measured (of the centre-line velocity): max 3.028 %, 1.391 %, 0.796 %,
     0.519 %; rms 2.934 %, 1.351 %, 0.774 %, 0.502 %; local orders of the max 1.92, 1.94, 1.91 (of the rms 1.91,
-    1.94, 1.94); at 24 across max 0.367 % (order 1.89). The solution is too fast everywhere by nearly the same
-    fraction. Bands: every local order above 1.6, and at 20 across max below 0.62 % and rms below 0.60 % (the
-    measured values plus a fifth)."""
+    1.93, 1.95); at 24 across max 0.367 % (order 1.90). The solution is too fast at every particle by nearly the
+    same amount (at 20 across 0.45 % to 0.52 % of the centre-line velocity; relative to the local velocity up to
+    28 % at the corners' first particles, where it is smallest). Bands: every local order above 1.6, and at 20
+    across max below 0.62 % and rms below 0.60 % (the measured values plus a fifth)."""
     resolutions = (8, 12, 16, 20)
     results = [duct_error(n) for n in resolutions]
     worst = [r[0] for r in results]
@@ -296,11 +297,12 @@ def test_the_box_treats_walls_as_2d_does():
 
 def test_hydrostatic_box_single_solve():
     """Closed box, walls on all six sides, 8, 12 and 16 across. Measured |p − ρg(H − z)| / ρgH: max 29.34 %,
-    27.76 %, 25.81 % (local orders 0.13, 0.26), rms 16.70 %, 14.51 %, 12.72 %, beyond the first layer 18.87 %,
-    20.71 %, 20.51 %: the solve's gradient is too small across the whole box (L⁻¹ D g is not g where the Laplacian
-    L of Eq. 15 is not the divergence of the corrected gradient), as in 2-D (18.1 %, 14.3 %, 10.2 % at 10, 20,
-    40 across). Bands: the max falls at each step, and at 16 across max below 31 % and rms below 15.3 % (the
-    measured values plus a fifth)."""
+    27.76 %, 25.81 % (local orders 0.14, 0.25), rms 16.70 %, 14.51 %, 12.72 % (0.35, 0.46), beyond the first
+    layer 18.87 %, 20.71 %, 20.51 %. The solve's gradient is too small across the whole box: the fitted dp/dz is
+    −0.42 ρg at 8 across and −0.56 ρg at 16 (L⁻¹ D g is not g where the Laplacian L of Eq. 15 is not the divergence
+    of the corrected gradient), as in 2-D (max 18.1 %, 14.3 %, 10.2 % at 10, 20, 40 across). Bands: the max and
+    the rms fall at each step, and at 16 across max below 31 % and rms below 15.3 % (the measured values plus a
+    fifth)."""
     resolutions = (8, 12, 16)
     results = [hydrostatic_error(n) for n in resolutions]
     worst = [r[0] for r in results]
