@@ -376,7 +376,9 @@ class Numerics(_Strict):
     )
     neighbor_skin: float = _field(
         0.25,
-        "Verlet skin of the neighbour list, in units of h; the list is rebuilt when a particle has moved half of it",
+        "Verlet skin of the neighbour list, in units of h; the list is rebuilt when some particle has moved half of it "
+        "relative to the centre of the bounding box of all the displacements since the last build (a common motion "
+        "does not count)",
         "h", ge=0, le=2,
     )
     wall_layers: int | None = _field(

@@ -158,13 +158,33 @@ def _prefix(start):
 
 
 @njit(cache=True, parallel=True)
-def max_displacement_sq(x, y, x_ref, y_ref, box):
+def displacement_bounds(x, y, x_ref, y_ref, box):
+    """The bounding box (x0, x1, y0, y1) of the particles' displacements since x_ref, y_ref (minimum image).
+    Min and max are exact in any order, so the rebuild decision does not depend on the thread count."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    x0 = np.inf
+    x1 = -np.inf
+    y0 = np.inf
+    y1 = -np.inf
+    for i in prange(x.shape[0]):
+        dx = minimum_image(x[i] - x_ref[i], len_x, per_x)
+        dy = minimum_image(y[i] - y_ref[i], len_y, per_y)
+        x0 = min(x0, dx)
+        x1 = max(x1, dx)
+        y0 = min(y0, dy)
+        y1 = max(y1, dy)
+    return x0, x1, y0, y1
+
+
+@njit(cache=True, parallel=True)
+def max_displacement_sq(x, y, x_ref, y_ref, box, cx=0.0, cy=0.0):
+    """max_k |d_k − c|² over the displacements d_k since x_ref, y_ref (minimum image)."""
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
     n = x.shape[0]
     out = 0.0
     for i in prange(n):
-        dx = minimum_image(x[i] - x_ref[i], len_x, per_x)
-        dy = minimum_image(y[i] - y_ref[i], len_y, per_y)
+        dx = minimum_image(x[i] - x_ref[i], len_x, per_x) - cx
+        dy = minimum_image(y[i] - y_ref[i], len_y, per_y) - cy
         out = max(out, dx * dx + dy * dy)
     return out
 
@@ -208,11 +228,22 @@ class NeighborList:
         return int(self.start[-1])
 
     def needs_rebuild(self, x, y) -> bool:
+        """Whether 2·max_k |d_k − c| ≥ skin, d_k the displacements since the build, c their bounding box's centre.
+
+        Exact for any c: r_ij − r_ij⁰ = (d_i − c) − (d_j − c), so a pair now within the support was within
+        support + |d_i − c| + |d_j − c| < support + skin = reach at the build, hence listed. A common motion
+        (the body and the fluid it carries) costs nothing; c = 0 would charge it in full.
+        """
         if self.builds == 0:
             return True
         if self.skin <= 0.0:
             return True
-        return max_displacement_sq(x, y, self.x_ref, self.y_ref, self.box.as_tuple()) >= (0.5 * self.skin) ** 2
+        if x.shape[0] == 0:
+            return False
+        box = self.box.as_tuple()
+        x0, x1, y0, y1 = displacement_bounds(x, y, self.x_ref, self.y_ref, box)
+        spread = max_displacement_sq(x, y, self.x_ref, self.y_ref, box, 0.5 * (x0 + x1), 0.5 * (y0 + y1))
+        return spread >= (0.5 * self.skin) ** 2
 
     def build(self, x, y, support_count=None) -> None:
         """Build the list at x, y; with ``support_count`` (an int array over the particles) also count each
@@ -235,8 +266,7 @@ class NeighborList:
         self.builds += 1
 
     def update(self, x, y, support_count=None) -> bool:
-        """Rebuild if some particle moved more than half the skin (counting into ``support_count`` as ``build``);
-        returns whether it rebuilt."""
+        """Rebuild if ``needs_rebuild`` (counting into ``support_count`` as ``build``); returns whether it rebuilt."""
         if self.needs_rebuild(x, y):
             self.build(x, y, support_count)
             return True
