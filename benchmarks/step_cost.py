@@ -3,7 +3,7 @@ the viscosity field non-uniform), for each pressure solver.
 
     python benchmarks/step_cost.py [--steps 200] [--jacobi-steps N] [--resolution 18] [--viscous implicit]
                                    [--viscous-form laplacian] [--checkpoint RUN.ckpt.npz]
-                                   [--threads N] [--json]
+                                   [--threads N] [--set KEY=VALUE ...] [--json]
 
 Prints particles, steps, wall time per step, particle-steps per second, pair interactions per second of
 the two heaviest neighbour passes (the pair-geometry pass and the cached viscous sum), the share of each
@@ -16,7 +16,9 @@ and loads where milliseconds are not.
 With ``--checkpoint`` the steps are timed from a checkpoint taken mid-run (``isph run --checkpoint-every``, or
 the one a stopped run leaves), on that run's own config: the cost of the steps a run takes there, with the
 disc moving and the particles behind it disordered, rather than of the first steps from rest. The resolution,
-viscous and form options are then the run's.
+viscous and form options are then the run's. ``--set`` overrides config keys (the YAML value, as ``isph run
+--set``) of either; an override of ``numerics.neighbor_skin`` on a checkpoint rebuilds the list there, since the
+stored one was built with the run's reach.
 """
 
 from __future__ import annotations
@@ -93,11 +95,13 @@ def _peak_rss_bytes() -> int:
 
 
 def measure(solver_name: str, steps: int, resolution: float, viscous: str, threads: int | None,
-            warm_steps: int = 3, viscous_form: str = "stress", checkpoint: Path | None = None) -> dict:
+            warm_steps: int = 3, viscous_form: str = "stress", checkpoint: Path | None = None,
+            overrides: dict | None = None) -> dict:
     import numba
 
     from isphcli.cases.builders import build
     from isphcli.config.models import CaseConfig
+    from isphcli.config.validation import config_from_mapping
     from isphcli.output import checkpoint as ckpt
     from isphcli.sph import pairs as pv
     from isphcli.step import StepSolver
@@ -107,20 +111,24 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
     state = None
     if checkpoint is not None:
         state = ckpt.load_checkpoint(checkpoint)
-        config = ckpt.config_of(state)
-        if config.numerics.pressure_solver.value != solver_name:
-            config = config.model_copy(update={"numerics": config.numerics.model_copy(
-                update={"pressure_solver": type(config.numerics.pressure_solver)(solver_name)})})
+        stored = ckpt.config_of(state)
+        config = config_from_mapping(yaml.safe_load(state.config_yaml),
+                                     {"numerics.pressure_solver": solver_name, **(overrides or {})}, file=checkpoint)
     else:
         raw = yaml.safe_load((ROOT / "configs" / "sdd.yaml").read_text())
         raw["numerics"].update(resolution=resolution, pressure_solver=solver_name, viscous=viscous,
                                viscous_form=viscous_form, pressure_max_iterations=200000)
-        config = CaseConfig.model_validate(raw)
+        config = config_from_mapping(raw, overrides or {}, file="configs/sdd.yaml") if overrides else \
+            CaseConfig.model_validate(raw)
     rss_before = _peak_rss_bytes()
     setup = build(config)
     solver = StepSolver(config, setup)
     if state is not None:
         ckpt.restore_solver(solver, state)
+        if config.numerics.neighbor_skin != stored.numerics.neighbor_skin:
+            # the stored cell table is sized by the run's reach
+            solver.nl.cell_start = np.zeros(solver.nl.nx * solver.nl.ny + 1, np.int64)
+            solver.nl.build(solver.particles.x, solver.particles.y)
     n = solver.n
 
     t0 = time.perf_counter()
@@ -129,6 +137,7 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
     for _ in range(max(0, warm_steps - 1)):  # the disc starts moving, the solvers' warm starts settle
         solver.advance(solver.time_step())
     solver.timer.totals.clear()
+    builds_before = solver.nl.builds
     iterations = []
     t0 = time.perf_counter()
     for _ in range(steps):
@@ -136,6 +145,10 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
         iterations.append(solver.projection.iterations)
     wall = time.perf_counter() - t0
     per_step = wall / steps
+    builds_timed = solver.nl.builds - builds_before
+    B = solver.bodies
+    body_state = {"x": B.ref_x.tolist(), "y": B.ref_y.tolist(), "u": B.u.tolist(), "v": B.v.tolist(),
+                  "omega": B.omega.tolist()}
     compile_s = max(0.0, first - per_step)
 
     # the two heaviest neighbour passes of the step: the pair-geometry pass (kernel gradient and Laplacian
@@ -184,7 +197,10 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
         "geometry_pairs_per_s": listed_pairs / geometry_s,
         "pressure_iterations_mean": float(np.mean(iterations)),
         "pressure_preconditioner_setups": solver.projection.solver.setups,
-        "neighbour_builds": solver.nl.builds,
+        "neighbour_builds": builds_timed,
+        "neighbour_builds_per_step": builds_timed / steps,
+        "neighbour_skin_h": config.numerics.neighbor_skin,
+        "body_state": body_state,
         "compile_time_s": compile_s,
         "fused_pass_ms": 1e3 * pass_s,
         "pass_equivalents": per_step / pass_s,
@@ -211,8 +227,13 @@ def main(argv=None) -> int:
     ap.add_argument("--warm-steps", type=int, default=3, help="untimed steps first (compile, the disc starting)")
     ap.add_argument("--checkpoint", type=Path, default=None,
                     help="time the steps from this checkpoint of a run, on the run's config")
+    ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                    help="override a config key (repeatable), e.g. --set numerics.neighbor_skin=0.5")
     ap.add_argument("--json", action="store_true", help="one JSON object per solver")
     args = ap.parse_args(argv)
+    from isphcli.config.overrides import parse_set_options
+
+    overrides = parse_set_options(args.overrides)
     if args.jacobi_steps is None:  # a run's checkpoint is timed with the run's own solvers
         args.jacobi_steps = 10 if args.viscous == "explicit" and args.checkpoint is None else 0
     runs = [("amg_cg", args.steps)]
@@ -220,7 +241,7 @@ def main(argv=None) -> int:
         runs.append(("jacobi", args.jacobi_steps))
     for name, steps in runs:
         r = measure(name, steps, args.resolution, args.viscous, args.threads, args.warm_steps, args.viscous_form,
-                    args.checkpoint)
+                    args.checkpoint, overrides)
         if args.json:
             print(json.dumps(r))
             continue
@@ -237,7 +258,8 @@ def main(argv=None) -> int:
         print(f"  pair geometry / s        {r['geometry_pairs_per_s']:>12.3e}  (listed pairs, kernel evaluated)")
         print(f"  pressure iterations      {r['pressure_iterations_mean']:>12.1f}  (mean per step)")
         print(f"  AMG set-ups              {r['pressure_preconditioner_setups']:>12d}")
-        print(f"  neighbour builds         {r['neighbour_builds']:>12d}")
+        print(f"  neighbour builds         {r['neighbour_builds']:>12d}  "
+              f"({r['neighbour_builds_per_step']:.2f} per timed step, skin {r['neighbour_skin_h']:g} h)")
         print(f"  fused pass               {r['fused_pass_ms']:>12.2f} ms  (the reference pass, same particles)")
         print(f"  step / fused pass        {r['pass_equivalents']:>12.1f}")
         print(f"  density pass             {r['density_pass_ms']:>12.2f} ms  (ψ alone, same pairs)")
