@@ -15,9 +15,9 @@ from isphcli.step import StepSolver
 from tests.validation.runner import load
 
 
-def _step_memory(viscous, width, height, form="stress"):
+def _step_memory(viscous, width, height, form="stress", **more):
     cfg = load("sdd", numerics__resolution=8, numerics__viscous=viscous, domain__width=width, domain__height=height,
-               numerics__viscous_form=form,
+               numerics__viscous_form=form, **more,
                bodies__0__center=[width / 2, height * 2 / 3], output__particle_frames=False)
     solver = StepSolver(cfg, build(cfg))
     for _ in range(2):
@@ -47,6 +47,15 @@ def test_a_step_allocates_nothing_per_particle(viscous, form):
     # one float64 array over the extra particles would be 8 (n_large − n_small) bytes
     assert abs(peak_large - peak_small) < 0.1 * 8 * (n_large - n_small)
     assert max(kept_small, kept_large) < 4096  # nothing accumulates from step to step
+
+
+def test_a_step_with_the_filtered_carried_pressure_allocates_nothing_per_particle():
+    more = dict(numerics__pressure_projection="incremental", numerics__carried_pressure="filtered")
+    n_small, peak_small, kept_small = _step_memory("implicit", 4.0, 8.0, **more)
+    n_large, peak_large, kept_large = _step_memory("implicit", 8.0, 16.0, **more)
+    assert n_large > 3 * n_small
+    assert abs(peak_large - peak_small) < 0.1 * 8 * (n_large - n_small)
+    assert max(kept_small, kept_large) < 4096
 
 
 def test_the_pressure_set_up_runs_without_the_kernel_gradients(monkeypatch):

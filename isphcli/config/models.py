@@ -104,6 +104,11 @@ class PressureProjection(str, Enum):
     incremental_total = "incremental_total"
 
 
+class CarriedPressure(str, Enum):
+    whole = "whole"
+    filtered = "filtered"
+
+
 class LaplacianNormalisation(str, Enum):
     correction_tensor = "correction_tensor"
     second_moment = "second_moment"
@@ -308,6 +313,14 @@ class Numerics(_Strict):
         "Laplacian and ∇·∇ and a time-step series converges (slowly); both incremental forms need viscous "
         "'implicit' (docs/method.md, Pressure projection)",
     )
+    carried_pressure: CarriedPressure = _field(
+        CarriedPressure.whole,
+        "the pressure the 'incremental' predictor carries: 'whole': pⁿ (Eq. 24 as written); 'filtered': "
+        "pⁿ − (I − S)² pⁿ, S the kernel average over a particle's support, so that the part of pⁿ that is rough on "
+        "the particle scale, which the Laplacian and ∇·∇ see differently and which 'whole' carries into p^{n+1} "
+        "at every step, is dropped and a time-step series no longer drifts with the number of steps "
+        "(docs/method.md, Carried pressure)",
+    )
     divergence_relaxation: float | None = _field(
         None,
         "time τ over which the pressure solve removes the divergence the velocity already has: with Δt < τ the right "
@@ -425,6 +438,13 @@ class Numerics(_Strict):
                 "(with the explicit predictor the incremental projection goes unstable after a few thousand steps: "
                 "docs/method.md, Pressure projection); allowed: viscous 'implicit' with 'incremental' or "
                 "'incremental_total', or pressure_projection 'total'"
+            )
+        if (self.carried_pressure is not CarriedPressure.whole
+                and self.pressure_projection is not PressureProjection.incremental):
+            raise ValueError(
+                f"numerics.carried_pressure: '{self.carried_pressure.value}' applies to pressure_projection "
+                f"'incremental' only (here '{self.pressure_projection.value}'); allowed: 'whole', or 'filtered' "
+                "with pressure_projection 'incremental'"
             )
         return self
 

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
-from .kernels import QUINTIC_SUPPORT, quintic_dwdr
+from .kernels import QUINTIC_SUPPORT, quintic_dwdr, quintic_w
 from .neighbors import displacement, separation
 from .operators import (DIM, VISCOUS_LAPLACIAN, add_tensor_terms, corrected, density_and_colour_pair,
                         density_and_colour_self, eta_squared, laplacian_factor, pair_form, store_inverse, viscous_pair,
@@ -286,6 +286,24 @@ def gradient(x, y, box, start, count, neighbour, dwr, volume, a_inv, f, grad_x, 
         grad_x[i], grad_y[i] = corrected(a_inv, i, bx, by)
 
 
+@njit(cache=True, parallel=True)
+def kernel_average(x, y, box, start, count, neighbour, h, volume, f, out):
+    """S f_i = Σ_j V_j f_j W_ij / Σ_j V_j W_ij over i itself and its cached neighbours (the quintic kernel): exact
+    for a constant, and for a linear field where the support is full and symmetric."""
+    lo_x, lo_y, len_x, len_y, per_x, per_y = box
+    w_self = quintic_w(0.0, h)
+    for i in prange(x.shape[0]):
+        total = volume[i] * w_self * f[i]
+        weight = volume[i] * w_self
+        for k in range(start[i], start[i] + count[i]):
+            j = neighbour[k]
+            dx, dy = displacement(x, y, i, j, len_x, len_y, per_x, per_y)
+            wk = volume[j] * quintic_w(math.sqrt(dx * dx + dy * dy), h)
+            total += wk * f[j]
+            weight += wk
+        out[i] = total / weight
+
+
 @njit(cache=True, inline="always")
 def _divergence_row(i, x, y, len_x, len_y, per_x, per_y, start, count, neighbour, dwr, volume, a_inv, u, v):
     """∇·u_i = tr(B_i a_i⁻¹), B_i^{αβ} = Σ_j V_j (u_j − u_i)^α ∂W_ij/∂x_i^β."""
@@ -384,6 +402,13 @@ class ParticleOperators:
         out = np.zeros(self.n)
         divergence(self.x, self.y, self.box, *self.pairs.rows, self.pairs.dwr, self.volume, self.a_inv,
                    np.ascontiguousarray(u, np.float64), np.ascontiguousarray(v, np.float64), out)
+        return out
+
+    def kernel_average(self, f) -> np.ndarray:
+        """S f at every particle (``kernel_average``)."""
+        out = np.zeros(self.n)
+        kernel_average(self.x, self.y, self.box, *self.pairs.rows, self.h, self.volume,
+                       np.ascontiguousarray(f, np.float64), out)
         return out
 
     def vorticity(self, u, v) -> np.ndarray:

@@ -31,6 +31,8 @@ class PressureProjection:
         # only the options that use them hold these (8 bytes per particle each)
         self.div_rhs = np.zeros(n) if s.divergence_relaxation > 0.0 else np.zeros(0)
         self.p_increment = np.zeros(n if s.incremental_pressure else 0)
+        # carried_pressure 'filtered': the part of pⁿ the predictor carries and p^{n+1} starts from
+        self.p_carried = np.zeros(n if s.filtered_pressure else 0)
         # 'incremental_total': u* with the old pressure's acceleration given back, whose divergence p^{n+1} removes
         self.u_given_back = np.zeros(n if s.total_pressure_solve else 0)
         self.v_given_back = np.zeros(n if s.total_pressure_solve else 0)
@@ -40,11 +42,28 @@ class PressureProjection:
         self.residual = 0.0
 
     def add_old_pressure_gradient(self, px, py) -> None:
-        """The incremental projection's predictor carries −∇pⁿ/ρ (Eq. 13 for ∇pⁿ), added to the body force."""
+        """The incremental projection's predictor carries −∇pⁿ/ρ (Eq. 13 for ∇pⁿ), added to the body force; with
+        carried_pressure 'filtered' the pressure carried is ``carried_pressure``'s."""
         F, P = self.fields, self.fields.particles
         C = F.pairs
-        pv.gradient(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, P.p, self.gpx, self.gpy)
+        carried = self._carried_pressure(px, py) if self.settings.filtered_pressure else P.p
+        pv.gradient(px, py, F.box, C.first, C.count, C.neighbour, C.dwr, F.vol, F.a_inv, carried, self.gpx, self.gpy)
         integ.add_pressure_acceleration(self.gpx, self.gpy, F.rho, P.phase, F.gx_eff, F.gy_eff)
+
+    def _carried_pressure(self, px, py):
+        """p̄ = pⁿ − (I − S)² pⁿ into ``p_carried``, S the kernel average (``pairs.kernel_average``): the pressure
+        less its part that is rough on the particle scale. The increment solved for from ∇·u* with −∇p̄/ρ carried
+        gives p^{n+1} = p̄ + δp, so that only the smooth part is carried from step to step
+        (docs/method.md, Carried pressure). ``gpx``, ``gpy`` serve as scratch until the gradient overwrites them."""
+        F, P = self.fields, self.fields.particles
+        C = F.pairs
+        rough, averaged = self.gpy, self.gpx
+        rough[:] = P.p
+        for _ in range(2):
+            pv.kernel_average(px, py, F.box, C.first, C.count, C.neighbour, self.settings.h, F.vol, rough, averaged)
+            rough -= averaged
+        np.subtract(P.p, rough, out=self.p_carried)
+        return self.p_carried
 
     def assemble(self, px, py, us, vs, u_old, v_old, dt: float):
         """Eqs. (22), (23) and the matrix and right side of Eq. (24) for the predicted velocity us, vs."""
@@ -94,7 +113,13 @@ class PressureProjection:
         total_solve = self.settings.total_pressure_solve
         incremental = self.settings.incremental_pressure and not total_solve
         unknown = self.p_increment if incremental else P.p
-        if incremental:
+        filtered = incremental and self.settings.filtered_pressure
+        if filtered:  # p^{n+1} = p̄ + δp: the increment's warm start from 2pⁿ − pⁿ⁻¹ − p̄
+            np.multiply(P.p, 2.0, out=unknown)
+            unknown -= self.p_previous
+            unknown -= self.p_carried
+            self.p_previous[:] = P.p
+        elif incremental:
             np.subtract(P.p, self.p_previous, out=unknown)
             self.p_previous[:] = P.p
         else:
@@ -115,6 +140,8 @@ class PressureProjection:
             if setting_up:
                 F.pairs.restore_kernel_gradients(px, py, F.box, self.settings.h)
         if incremental:
+            if filtered:
+                P.p[:] = self.p_carried
             P.p += unknown
         elif total_solve:  # the predictor carried ∇pⁿ: the correction takes the increment p^{n+1} − pⁿ
             np.subtract(P.p, self.p_previous, out=self.p_increment)

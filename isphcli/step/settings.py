@@ -6,9 +6,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..config.models import (BodyForceLimit, BodyMass, CaseConfig, ContactModel, FluidMass, GravityForm,
-                             LaplacianNormalisation, OperatorPositions, PressureProjection, ProjectionWeights, Scheme,
-                             ViscousForm, ViscousIntegration)
+from ..config.models import (BodyForceLimit, BodyMass, CarriedPressure, CaseConfig, ContactModel, FluidMass,
+                             GravityForm, LaplacianNormalisation, OperatorPositions, PressureProjection,
+                             ProjectionWeights, Scheme, ViscousForm, ViscousIntegration)
 from ..sph import operators as op
 from ..sph import properties
 from ..sph.kernels import QUINTIC_SUPPORT
@@ -47,6 +47,7 @@ class StepSettings:
     incremental_pressure: bool  # the predictor carries −∇pⁿ/ρ ('incremental' and 'incremental_total')
     total_pressure_solve: bool  # 'incremental_total': Eq. (24) solved for p^{n+1} itself, not its increment
     divergence_relaxation: float  # τ of numerics.divergence_relaxation; 0: Eq. (24) as written
+    filtered_pressure: bool  # numerics.carried_pressure 'filtered': the predictor carries pⁿ − (I − S)² pⁿ
     gx: float
     gy: float
     reduced_gravity: bool
@@ -96,6 +97,7 @@ class StepSettings:
                                                              PressureProjection.incremental_total),
             total_pressure_solve=num.pressure_projection is PressureProjection.incremental_total,
             divergence_relaxation=num.divergence_relaxation or 0.0,
+            filtered_pressure=num.carried_pressure is CarriedPressure.filtered,
             gx=gx, gy=gy, reduced_gravity=reduced,
             reduce_x=reduced and not config.domain.periodic_x, reduce_y=reduced and not config.domain.periodic_y,
             rho_fluid=1.0, rho_solid=phys.density_ratio, mu_fluid=1.0, mu_solid=num.viscosity_ratio,

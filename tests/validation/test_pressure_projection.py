@@ -103,3 +103,43 @@ def test_the_old_pressure_is_given_back_to_the_divergence_of_the_total_solve():
     p_old = P.p.copy()
     solver.advance(dt)
     np.testing.assert_array_equal(Q.p_increment, P.p - p_old)
+
+
+FILTERED = {"numerics__pressure_projection": "incremental", "numerics__viscous": "implicit",
+            "numerics__carried_pressure": "filtered"}
+
+
+def test_the_filtered_carried_pressure_is_refused_without_the_incremental_projection():
+    from .runner import load
+
+    with pytest.raises(ValueError, match="numerics.carried_pressure: 'filtered' applies to pressure_projection"):
+        load("sdr", numerics__carried_pressure="filtered", numerics__pressure_projection="total")
+    with pytest.raises(ValueError, match="allowed: 'whole', or 'filtered'"):
+        load("sdr", numerics__carried_pressure="filtered", numerics__pressure_projection="incremental_total")
+
+
+def test_hydrostatic_box_is_exact_with_the_filtered_carried_pressure():
+    rec = run("hydrostatic", physics__gravity_form="reduced", time__end=0.1, **FILTERED)
+    fluid = rec.particle_phase == 0
+    assert np.hypot(rec.particle_u[-1], rec.particle_v[-1]).max() < 1e-12
+    slope = np.polyfit(rec.particle_y[-1][fluid], rec.particle_p[-1][fluid], 1)[0]
+    assert slope == pytest.approx(-1.0, abs=1e-10)
+
+
+def _taylor_green_rate_error(cfl: float, **more) -> float:
+    rec = run("taylor_green", numerics__cfl=cfl, **more)
+    t, ke = np.asarray(rec.time), np.asarray(rec.kinetic_energy)
+    return float(-np.polyfit(t, np.log(ke), 1)[0] / (16 * np.pi ** 2 / 100.0) - 1.0)
+
+
+def test_the_unsteady_taylor_green_decay_converges_in_the_step_with_the_filtered_carried_pressure():
+    """With the whole pressure carried, the decay's error grows as the step shrinks (the modes that L and ∇·∇ see
+    differently accumulate with the number of steps); with the rough part not carried it shrinks
+    (docs/method.md, Carried pressure)."""
+    whole = [_taylor_green_rate_error(cfl, **INCREMENTAL) for cfl in (0.125, 0.03125)]
+    filtered = [_taylor_green_rate_error(cfl, **FILTERED) for cfl in (0.125, 0.03125)]
+    print(f"\nTaylor-Green decay rate error, ξ = 0.125, 1/32: whole {whole[0]:+.3%}, {whole[1]:+.3%}; "
+          f"filtered {filtered[0]:+.3%}, {filtered[1]:+.3%}")
+    # measured: whole +3.44 %, +10.39 %; filtered +1.085 %, +0.280 % (total: +1.10 %, +0.098 %)
+    assert whole[1] > 2.0 * whole[0] > 0.0
+    assert 0.0 < filtered[1] < 0.35 * filtered[0] and filtered[0] < 0.015
