@@ -1,7 +1,8 @@
 """The pair-level formulas of the corrected SPH operators in 3-D (Eqs. 6, 13, 14, 15, 17): what one pair adds
 to a sum, and what a row's sums become; the passes over the pairs are ``space3d/pairs.py`` and
 ``space3d/assembly.py``. The dimension-free formulas (the Laplacian factor F_ij and η² of Eq. 15, the harmonic
-mean of Eq. 16, the near-singular threshold) are the 2-D ``sph.operators``' own.
+mean of Eq. 16, the near-singular threshold, the viscous forms' codes, ``pair_form`` and
+``laplacian_coefficient``) are the 2-D ``sph.operators``' own.
 
 Conventions as in 2-D: r_ij = r_i − r_j; ∇_i W_ij = W'(r) r_ij / r; V_j = 1/ψ_j; here d = 3. A symmetric 3×3
 tensor is stored as (xx, xy, xz, yy, yz, zz).
@@ -9,11 +10,13 @@ tensor is stored as (xx, xy, xz, yy, yz, zz).
 
 from numba import njit
 
-from ..operators import ETA2_FACTOR, SINGULAR_DETERMINANT, eta_squared, harmonic_mean, laplacian_factor
+from ..operators import (ETA2_FACTOR, SINGULAR_DETERMINANT, VISCOUS_BODY_RELATIVE, VISCOUS_LAPLACIAN, VISCOUS_STRESS,
+                         eta_squared, harmonic_mean, laplacian_coefficient, laplacian_factor, pair_form)
 from .kernels import cubic_w, quintic_w
 
-__all__ = ["DIM", "ETA2_FACTOR", "SINGULAR_DETERMINANT", "add_tensor_terms", "corrected", "density_and_colour_pair",
-           "density_and_colour_self", "eta_squared", "harmonic_mean", "laplacian_factor", "laplacian_scale",
+__all__ = ["DIM", "ETA2_FACTOR", "SINGULAR_DETERMINANT", "VISCOUS_BODY_RELATIVE", "VISCOUS_LAPLACIAN", "VISCOUS_STRESS",
+           "add_tensor_terms", "corrected", "density_and_colour_pair", "density_and_colour_self", "eta_squared",
+           "harmonic_mean", "laplacian_coefficient", "laplacian_factor", "laplacian_scale", "pair_form",
            "store_inverse", "viscous_pair", "wall_extrapolation"]
 
 DIM = 3
@@ -121,9 +124,33 @@ def wall_extrapolation(xi, yi, zi, xj, yj, zj, wall_axis_j, wall_plane_j, beta_m
 
 
 @njit(cache=True, inline="always")
-def viscous_pair(volume_j, mu_i, mu_j, lap_k, beta, du, dv, dw):
-    """One pair's term of the viscous force of Eq. (14) in the Laplacian form, before the 2d/tr a_i scale:
-    V_j μ_ij F_ij β u_ij, componentwise (u, v, w), μ_ij the harmonic mean of Eq. (16), β the wall extrapolation
-    (``wall_extrapolation``; 1 off the walls)."""
-    c = volume_j * harmonic_mean(mu_i, mu_j) * lap_k * beta
-    return c * du, c * dv, c * dw
+def viscous_pair(volume_j, mu_i, mu_j, mu_base, form, lap_k, beta, dx, dy, dz, du, dv, dw, ox, oy, oz):
+    """One pair's term of the viscous force of Eq. (14), before the 2d/tr a_i scale, in the form ``form`` (the 2-D
+    ``sph.operators.viscous_pair`` with a third axis and Ω a vector; r_ij = (dx, dy, dz), u_ij = (du, dv, dw)).
+
+    ``VISCOUS_LAPLACIAN``: V_j μ_ij F_ij β u_ij, μ_ij the harmonic mean of Eq. (16). ``VISCOUS_STRESS``: the base
+    viscosity μ_b in the same form and the excess in the central form (d + 2) V_j (μ_ij − μ_b) F_ij (e_ij·u_ij) e_ij,
+    d = 3 (the isotropic fourth moment of e_ij in 3-D is 1/(d(d + 2)) of δδ + δδ + δδ, as 1/8 in 2-D), zero for any
+    rigid motion pair by pair. ``VISCOUS_BODY_RELATIVE`` (on the band's pairs, ``pair_form``):
+    V_j F_ij [μ_ij β u_ij − (μ_ij − μ_b)(Ω_ij × r_ij)], Ω_ij = (ox, oy, oz) the pair's mean band rate
+    (``rigid.band_angular_velocity``), zero excess for fluid and body turning together at Ω_ij. β, the wall
+    extrapolation (``wall_extrapolation``; 1 off the walls), enters the velocity differences only."""
+    mu_ij = harmonic_mean(mu_i, mu_j)
+    c = volume_j * laplacian_coefficient(form, mu_i, mu_j, mu_base) * lap_k * beta
+    fx = c * du
+    fy = c * dv
+    fz = c * dw
+    excess = mu_ij - mu_base
+    if form == VISCOUS_BODY_RELATIVE:
+        if excess > 0.0:
+            q = volume_j * excess * lap_k
+            fx -= q * (oy * dz - oz * dy)
+            fy -= q * (oz * dx - ox * dz)
+            fz -= q * (ox * dy - oy * dx)
+    elif form == VISCOUS_STRESS:
+        if excess > 0.0:
+            p = (DIM + 2) * volume_j * excess * lap_k * (dx * du + dy * dv + dz * dw) / (dx * dx + dy * dy + dz * dz)
+            fx += p * dx
+            fy += p * dy
+            fz += p * dz
+    return fx, fy, fz

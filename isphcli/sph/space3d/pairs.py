@@ -1,6 +1,7 @@
 """The corrected operators in 3-D (Eqs. 6, 13, 14, 15, 17) over one view of the pairs, ``PairCache3``: the
-2-D ``sph.pairs`` with a third axis. Only the Laplacian form of the viscous term exists here, with the walls'
-extrapolation (``space3d/walls.py``) and without bodies (docs/space3d.md).
+2-D ``sph.pairs`` with a third axis. The viscous term has the Laplacian, stress and body-relative forms, with the
+walls' extrapolation (``space3d/walls.py``); the matrices of ``space3d/assembly.py`` have the Laplacian form only
+(docs/space3d.md).
 
 ``PairCache3`` packs the pairs of a neighbour list inside the support (0 < r < 3h) row by row with W'(r)/r,
 each row starting with a slot for the diagonal, so that its neighbour indices and row pointers are also the
@@ -19,8 +20,9 @@ from numba import njit, prange
 from ..pairs import grown_capacity, row_pointers
 from .kernels import QUINTIC_SUPPORT, quintic_dwdr
 from .neighbors import displacement
-from .operators import (add_tensor_terms, corrected, density_and_colour_pair, density_and_colour_self, eta_squared,
-                        laplacian_factor, laplacian_scale, store_inverse, viscous_pair, wall_extrapolation)
+from .operators import (VISCOUS_LAPLACIAN, add_tensor_terms, corrected, density_and_colour_pair,
+                        density_and_colour_self, eta_squared, laplacian_factor, laplacian_scale, pair_form,
+                        store_inverse, viscous_pair, wall_extrapolation)
 
 
 class PairCache3:
@@ -198,13 +200,15 @@ def divergence(x, y, z, box, start, count, neighbour, dwr, volume, a_inv, u, v, 
 
 
 @njit(cache=True, parallel=True)
-def viscous_force(x, y, z, box, start, count, neighbour, dwr, eta2, volume, a_trace, mu, u, v, w, wall_axis, wall_plane,
-                  beta_max, out_x, out_y, out_z):
-    """The viscous force of Eq. (14) in the Laplacian form, ∇·(μ∇u) by the operator of Eq. (15) on each
-    component, (2d/tr a_i) Σ_j V_j μ_ij F_ij β_ij (u_i − u_j) with d = 3 (``operators.laplacian_scale``) and the
-    harmonic mean μ_ij of Eq. (16); for i off the walls, a wall neighbour's velocity is extrapolated through its
-    wall (β of ``operators.wall_extrapolation``), as in 2-D. With κ for μ, f for u and no walls it is the
-    Laplacian ∇·(κ∇f) of Eq. (15)."""
+def viscous_force(x, y, z, box, start, count, neighbour, dwr, eta2, volume, a_trace, mu, mu_base, form, band_omega,
+                  body_of, u, v, w, wall_axis, wall_plane, beta_max, out_x, out_y, out_z):
+    """The viscous force of Eq. (14) with the operator of Eq. (15), (2d/tr a_i) Σ_j of ``operators.viscous_pair``,
+    d = 3 (``operators.laplacian_scale``), in the form ``form`` (Laplacian, stress or body-relative; a pair inside
+    one body takes the stress form in the body-relative one, ``operators.pair_form``). ``band_omega`` (n × 3, the
+    band's angular velocity of ``rigid.band_angular_velocity``; the pair takes the mean of its two rows) and
+    ``body_of`` (−1 off the bodies) are read by the body-relative form alone. For i off the walls, a wall
+    neighbour's velocity is extrapolated through its wall (β of ``operators.wall_extrapolation``), as in 2-D. With
+    the Laplacian form, κ for μ, f for u and no walls it is the Laplacian ∇·(κ∇f) of Eq. (15)."""
     for i in prange(x.shape[0]):
         sx = 0.0
         sy = 0.0
@@ -217,7 +221,11 @@ def viscous_force(x, y, z, box, start, count, neighbour, dwr, eta2, volume, a_tr
             beta = 1.0
             if not own_wall:
                 beta = wall_extrapolation(x[i], y[i], z[i], x[j], y[j], z[j], wall_axis[j], wall_plane[j], beta_max)
-            fx, fy, fz = viscous_pair(volume[j], mu[i], mu[j], lap_k, beta, u[i] - u[j], v[i] - v[j], w[i] - w[j])
+            fx, fy, fz = viscous_pair(volume[j], mu[i], mu[j], mu_base, pair_form(form, body_of[i], body_of[j]), lap_k,
+                                      beta, dx, dy, dz, u[i] - u[j], v[i] - v[j], w[i] - w[j],
+                                      0.5 * (band_omega[i, 0] + band_omega[j, 0]),
+                                      0.5 * (band_omega[i, 1] + band_omega[j, 1]),
+                                      0.5 * (band_omega[i, 2] + band_omega[j, 2]))
             sx += fx
             sy += fy
             sz += fz
@@ -237,7 +245,8 @@ def laplacian(x, y, z, box, start, count, neighbour, dwr, eta2, volume, a_trace,
             j = neighbour[k]
             dx, dy, dz = displacement(x, y, z, i, j, box)
             lap_k = laplacian_factor(dwr[k], dx * dx + dy * dy + dz * dz, eta2)
-            fx, _, _ = viscous_pair(volume[j], kappa[i], kappa[j], lap_k, 1.0, f[i] - f[j], 0.0, 0.0)
+            fx, _, _ = viscous_pair(volume[j], kappa[i], kappa[j], 0.0, VISCOUS_LAPLACIAN, lap_k, 1.0, dx, dy, dz,
+                                    f[i] - f[j], 0.0, 0.0, 0.0, 0.0, 0.0)
             s += fx
         out[i] = laplacian_scale(a_trace[i]) * s
 
@@ -304,16 +313,24 @@ class ParticleOperators3:
                    self._field(u), self._field(v), self._field(w), out)
         return out
 
-    def viscous_force(self, mu, u, v, w, wall_axis=None, wall_plane=None,
-                      beta_max: float = 8.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``viscous_force`` of the fields (μ a scalar or one value per particle), no walls unless ``wall_axis``
-        (−1 off the walls) and ``wall_plane`` are given (``walls.WalledLattice``)."""
+    def viscous_force(self, mu, u, v, w, wall_axis=None, wall_plane=None, beta_max: float = 8.0,
+                      form: int = VISCOUS_LAPLACIAN, mu_base: float | None = None, band_omega=None,
+                      body_of=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``viscous_force`` of the fields (μ a scalar or one value per particle) in the form ``form``: μ_b the
+        smallest μ unless given, ``band_omega`` a 3-vector or one row per particle (zero unless given), no bodies
+        unless ``body_of`` (−1 off the bodies), no walls unless ``wall_axis`` (−1 off the walls) and
+        ``wall_plane`` are given (``walls.WalledLattice``)."""
         out = np.zeros((3, self.n))
+        mu = self._field(mu)
         wall_axis = np.full(self.n, -1, np.int8) if wall_axis is None else np.ascontiguousarray(wall_axis, np.int8)
         wall_plane = np.zeros(self.n) if wall_plane is None else np.ascontiguousarray(wall_plane, np.float64)
+        body_of = np.full(self.n, -1, np.int64) if body_of is None else np.ascontiguousarray(body_of, np.int64)
+        band = np.zeros((self.n, 3)) if band_omega is None else np.ascontiguousarray(
+            np.broadcast_to(np.asarray(band_omega, np.float64), (self.n, 3)))
         viscous_force(self.x, self.y, self.z, self.box, *self.pairs.rows, self.pairs.dwr, eta_squared(self.h),
-                      self.volume, self.a_trace, self._field(mu), self._field(u), self._field(v), self._field(w),
-                      wall_axis, wall_plane, beta_max, out[0], out[1], out[2])
+                      self.volume, self.a_trace, mu, float(mu.min()) if mu_base is None else float(mu_base), form, band,
+                      body_of, self._field(u), self._field(v), self._field(w), wall_axis, wall_plane, beta_max,
+                      out[0], out[1], out[2])
         return out[0], out[1], out[2]
 
     def laplacian(self, kappa, f) -> np.ndarray:

@@ -10,12 +10,15 @@ world frame. Particle offsets from X in the body frame are fixed at set-up, so a
 however long it runs.
 
 Closed boxes only: no periodic minimum image is taken (``sph/rigid.py`` takes one; a 3-D periodic box would
-need it in every function here that forms r_i − X).
+need it in every function here that forms r_i − X), except in ``band_angular_velocity``, which takes the box as
+its 2-D counterpart does.
 """
 
 import math
 
-from numba import njit
+from numba import njit, prange
+
+from .neighbors import minimum_image
 
 # below these fractions the inertia tensor counts as of rank 2 (collinear particles) or 0 (one particle)
 _RANK2_DET = 1e-12
@@ -257,3 +260,34 @@ def place_rigid(body_start, body_particles, offset_x, offset_y, offset_z, ref, q
             x[i] = ref[b, 0] + r00 * dx + r01 * dy + r02 * dz
             y[i] = ref[b, 1] + r10 * dx + r11 * dy + r12 * dz
             z[i] = ref[b, 2] + r20 * dx + r21 * dy + r22 * dz
+
+
+@njit(cache=True, parallel=True)
+def band_angular_velocity(x, y, z, box, body_of, ref, radius, omega, out):
+    """Ω of the body each particle's band belongs to, for the body-relative viscous form
+    (``operators.viscous_pair``), the 2-D ``sph.rigid.band_angular_velocity`` for spheres: a body particle takes
+    its own body's ω, any other particle (fluid or wall) its nearest sphere's, by the distance to its surface
+    |r − X| − R (the body with the lower index on a tie). ``ref`` (X), ``omega`` are rows of the bodies,
+    ``radius`` one per body, ``out`` one row per particle; zero without bodies. r − X by the minimum image of
+    ``box`` (a ``Box3.as_tuple()``), so this one function also holds in a periodic box."""
+    count = ref.shape[0]
+    for i in prange(x.shape[0]):
+        b = body_of[i]
+        if b < 0 and count > 0:
+            best = math.inf
+            for k in range(count):
+                rx = minimum_image(x[i] - ref[k, 0], box[3], box[6])
+                ry = minimum_image(y[i] - ref[k, 1], box[4], box[7])
+                rz = minimum_image(z[i] - ref[k, 2], box[5], box[8])
+                distance = math.sqrt(rx * rx + ry * ry + rz * rz) - radius[k]
+                if distance < best:
+                    best = distance
+                    b = k
+        if b >= 0:
+            out[i, 0] = omega[b, 0]
+            out[i, 1] = omega[b, 1]
+            out[i, 2] = omega[b, 2]
+        else:
+            out[i, 0] = 0.0
+            out[i, 1] = 0.0
+            out[i, 2] = 0.0
