@@ -179,3 +179,28 @@ def test_band_angular_velocity_takes_the_nearest_sphere_surface():
     band_angular_velocity(x, y, z, box, np.full(4, -1, np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros((0, 3)),
                           out)
     assert np.all(out == 0.0)
+
+
+def test_stress_form_tends_to_the_divergence_of_the_viscous_stress(make_lattice, make_operators):
+    """u = (y², 0, 0), μ = 1 + x: ∇·(μ(∇u + ∇uᵀ)) = (2μ, 2y, 0), while ∇·(μ∇u) = (2μ, 0, 0). The y-component is
+    what the Laplacian form misses and the central excess with its 3-D factor d + 2 = 5 supplies. Measured at the
+    interior particles of the 20³ lattice, h = 1.5 Δx: 1.26 % in x (max) and 2.07 % in y (rms), 1.28 % and 2.09 % at
+    24³ (a moment error, not a resolution one; 2-D at h = 1.5 Δx: 2.3 % and 4.0 %); at h = Δx 5.3 % and 12 % (2-D
+    8.6 % and 17 %), from the lattice's fourth-moment anisotropy."""
+    n = 20
+    dx = 1.0 / n
+    h = 1.5 * dx
+    x, y, z = make_lattice(n, dx)
+    ops = make_operators(x, y, z, h, 1.0)
+    edge = 3 * h + 1.5 * dx
+    m = np.all([(a > edge) & (a < 1 - edge) for a in (x, y, z)], axis=0)
+    mu = 1.0 + x
+    u, zero = y ** 2, np.zeros_like(x)
+    sx, sy, sz = ops.viscous_force(mu, u, zero, zero, form=op.VISCOUS_STRESS)
+    _, ly, _ = ops.viscous_force(mu, u, zero, zero)
+    assert np.abs(ly[m]).max() < 0.05 * np.abs(2 * y[m]).max()  # the Laplacian form has no y-part
+    rel_x = np.abs(sx[m] - 2 * mu[m]).max() / np.abs(2 * mu[m]).max()
+    rel_y = np.linalg.norm(sy[m] - 2 * y[m]) / np.linalg.norm(2 * y[m])
+    assert rel_x < 0.016
+    assert rel_y < 0.026
+    assert np.abs(sz[m]).max() < 1e-6  # 1.6e-9: the neighbours' truncated ψ near the faces (periodic: 1.5e-15)
