@@ -117,7 +117,7 @@ def main(argv=None) -> int:
     n = solver.n
     trace = PhaseTrace(n)
     trace.mark("set-up")
-    trace.wrap(solver, "_implicit_predictor", "viscous predictor")
+    trace.wrap(solver.viscous, "predict", "viscous predictor")
     trace.wrap(amg_cg.AmgCG, "amg_hierarchy", "AMG set-up (pyamg)")
     multigrid_init = multigrid.VCycle.__init__
 

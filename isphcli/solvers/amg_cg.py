@@ -10,6 +10,7 @@ hierarchy has cost about as much (docs/method.md, Pressure solve).
 
 from __future__ import annotations
 
+import contextlib
 import math
 
 import numpy as np
@@ -65,6 +66,69 @@ def filtered_matrix(data, indices, indptr, theta):
                 diag += data[k]
         out_data[counts[i]] = diag
     return out_data, out_indices, counts.astype(np.int32)
+
+
+_ROWS_PER_BLOCK = 4096  # rows of the Krylov basis stacked at a time for the restart vector (0.5 MB with 15 vectors)
+
+
+def lean_spectral_radius(A, tol=0.01, maxiter=15, restart=5):
+    """pyamg's ``approximate_spectral_radius`` (restarted Arnoldi from a random start, the arguments pyamg's
+    Jacobi prolongation smoother passes), bitwise: the restart vector, the Krylov basis times the dominant Ritz
+    vector, is the same ``np.dot`` of the stacked basis, done a block of rows at a time instead of on a stacked
+    copy of the whole basis (15 vectors: 120 bytes per row, the largest transient of the set-up)."""
+    from pyamg.util.linalg import _approximate_eigenvalues
+
+    if hasattr(A, "rho"):
+        return A.rho
+    n = A.shape[0]
+    v0 = np.random.rand(A.shape[1], 1)
+    for _ in range(restart + 1):
+        evect, ev, H, V, breakdown = _approximate_eigenvalues(A, maxiter, False, initial_guess=v0)
+        nvecs = ev.shape[0]
+        k = np.abs(ev).argmax()
+        error = H[nvecs, nvecs - 1] * evect[-1, k]
+        ritz = evect[:, k].reshape(-1, 1)
+        v0 = np.empty((n, 1), dtype=np.result_type(V[0], ritz))
+        for a in range(0, n, _ROWS_PER_BLOCK):
+            v0[a:a + _ROWS_PER_BLOCK] = np.dot(np.hstack([v[a:a + _ROWS_PER_BLOCK] for v in V[:-1]]), ritz)
+        del V
+        if np.abs(error) / np.abs(ev[k]) < tol or breakdown:
+            break
+    A.rho = np.abs(ev[k])
+    return A.rho
+
+
+def lean_jacobi_prolongation_smoother(S, T, C, B, omega=4.0 / 3.0, degree=1, filter_entries=False,
+                                      weighting="diagonal"):
+    """pyamg's ``jacobi_prolongation_smoother`` for a CSR S with diagonal weighting and no filtering (what the
+    hierarchy uses), bitwise: P = (I − ω/ρ(D⁻¹S) D⁻¹S) T, with ρ from ``lean_spectral_radius`` and D⁻¹S scaled by
+    ω/ρ in place rather than into a second copy. Other options go to pyamg's own."""
+    import pyamg.aggregation.smooth as smooth
+    from pyamg.util.utils import get_diagonal, scale_rows
+
+    if filter_entries or weighting != "diagonal" or not (sp.issparse(S) and S.format == "csr"):
+        return smooth.jacobi_prolongation_smoother(S, T, C, B, omega=omega, degree=degree,
+                                                   filter_entries=filter_entries, weighting=weighting)
+    D_inv_S = scale_rows(S, get_diagonal(S, inv=True), copy=True)
+    D_inv_S.data *= omega / lean_spectral_radius(D_inv_S)
+    P = T
+    for _ in range(degree):
+        P = P - (D_inv_S @ P)
+    return P
+
+
+@contextlib.contextmanager
+def lean_prolongation_smoothing():
+    """pyamg's smoothed aggregation with ``lean_jacobi_prolongation_smoother`` in place of its own (the same
+    hierarchy, bitwise, with a smaller transient), for the duration of the block."""
+    import pyamg.aggregation.aggregation as aggregation
+
+    own = aggregation.jacobi_prolongation_smoother
+    aggregation.jacobi_prolongation_smoother = lean_jacobi_prolongation_smoother
+    try:
+        yield
+    finally:
+        aggregation.jacobi_prolongation_smoother = own
 
 
 @njit(cache=True)
@@ -179,7 +243,10 @@ class AmgCG(FieldByFieldSolver):
         state = np.random.get_state()
         np.random.seed(20150515)
         try:
-            return pyamg.smoothed_aggregation_solver(F, **kw)
+            # the prolongation smoother's spectral-radius estimate, done without pyamg's stacked copy of its
+            # Krylov basis (docs/results.md, Speed and memory of the step)
+            with lean_prolongation_smoothing():
+                return pyamg.smoothed_aggregation_solver(F, **kw)
         finally:
             np.random.set_state(state)
 

@@ -10,7 +10,7 @@ from isphcli.solvers.amg_cg import AmgCG
 from isphcli.solvers.diagonal_cg import DiagonalCG
 from isphcli.solvers.multigrid import VCycle
 
-from .matrices import diagonal_first, viscous_like_matrix
+from .matrices import diagonal_first, graph_laplacian, viscous_like_matrix
 
 
 @pytest.mark.parametrize("method", [AmgCG, DiagonalCG])
@@ -62,3 +62,32 @@ def test_amg_set_up_leaves_the_matrix_s_arrays_as_they_were(filtered):
     solver = AmgCG("test", 1e-8, 200, singular=False)
     VCycle(solver.amg_hierarchy(A, filtered=filtered))
     assert np.array_equal(A.indices, indices) and np.array_equal(A.data, data) and np.array_equal(A.indptr, indptr)
+
+
+def test_the_lean_prolongation_smoother_builds_pyamg_s_hierarchy_bitwise(monkeypatch):
+    """The set-up's Jacobi prolongation smoother without pyamg's stacked copy of the Krylov basis and second copy of
+    D⁻¹A (``lean_prolongation_smoothing``) builds bitwise the hierarchy of pyamg's own, whose V-cycle preconditions
+    a solve to its tolerance; pyamg's own smoother is back in place after the set-up."""
+    import contextlib
+
+    import pyamg.aggregation.aggregation as aggregation
+
+    own = aggregation.jacobi_prolongation_smoother
+    A, _ = viscous_like_matrix(95, 100.0)  # more rows than one block of the restart vector's product
+    for singular in (False, True):
+        M = graph_laplacian(70) if singular else A
+        assert M.shape[0] > amg_cg._ROWS_PER_BLOCK
+        solver = AmgCG("test", 1e-8, 200, singular=singular)
+        lean = VCycle(solver.amg_hierarchy(M)).state_arrays()
+        assert aggregation.jacobi_prolongation_smoother is own
+        monkeypatch.setattr(amg_cg, "lean_prolongation_smoothing", contextlib.nullcontext)
+        reference = VCycle(solver.amg_hierarchy(M)).state_arrays()
+        monkeypatch.undo()
+        assert lean.keys() == reference.keys()
+        assert all(np.array_equal(lean[k], reference[k]) for k in lean)
+        cycle = VCycle.from_state_arrays(lean)
+        b = M @ np.random.default_rng(3).standard_normal(M.shape[0])
+        precondition = spla.LinearOperator(M.shape, matvec=lambda r: cycle.apply(np.ascontiguousarray(r),
+                                                                                  np.zeros(M.shape[0])))
+        x, info = spla.cg(M, b, rtol=1e-8, maxiter=60, M=precondition)
+        assert info == 0 and np.linalg.norm(b - M @ x) <= 1e-8 * np.linalg.norm(b)
