@@ -18,7 +18,7 @@ WORK_ARRAYS = {
     "positions": {"xs", "ys", "shift_x", "shift_y"},
     "viscous": {"us", "vs", "visc_x", "visc_y", "rhs_u", "rhs_v", "band_omega"},
     "projection": {"div", "rhs", "gpx", "gpy", "psi_star", "rho_star", "kappa", "div_rhs", "p_increment",
-                   "u_given_back", "v_given_back"},
+                   "u_given_back", "v_given_back", "p_carried"},
     "rigid": {"body_fx", "body_fy", "body_torque", "new_u", "new_v", "new_omega"},
     "contact": {"pair_gaps", "pair_geom", "wall_gaps", "wall_geom", "body_phi", "contact_fx", "contact_fy",
                 "contact_torque", "end_pair_gaps", "end_pair_geom", "end_wall_gaps", "end_wall_geom"},

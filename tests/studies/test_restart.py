@@ -50,8 +50,16 @@ def _frequent_rebuilds():
                 numerics__pressure_rebuild_excess=1)
 
 
-@pytest.mark.parametrize("make", [_config, _touching_discs, _shear_incremental, _frequent_rebuilds],
-                         ids=["sdd_implicit", "ddd_explicit_contact", "sdr_incremental", "sdd_frequent_rebuilds"])
+def _shear_filtered():
+    # the filtered carried pressure is made afresh from pⁿ in each step: nothing of it is restart state
+    return load("sdr", numerics__resolution=8, numerics__viscous="implicit", time__end=0.4, time__interval=0.05,
+                output__particle_frames=True, time__frame_interval=0.2, numerics__pressure_projection="incremental",
+                numerics__carried_pressure="filtered")
+
+
+@pytest.mark.parametrize("make", [_config, _touching_discs, _shear_incremental, _frequent_rebuilds, _shear_filtered],
+                         ids=["sdd_implicit", "ddd_explicit_contact", "sdr_incremental", "sdd_frequent_rebuilds",
+                              "sdr_filtered"])
 def test_restart_is_bitwise_equal_to_an_uninterrupted_run(tmp_path, make):
     cfg = make()
     full = run_simulation(cfg)
