@@ -34,12 +34,25 @@ def grown_capacity(capacity: int, need: int) -> int:
     return capacity if need <= capacity else need + need // 8 + 16
 
 
-class PairCache:
+class PackedPairs:
     """The support's pairs, packed: row i holds a diagonal slot at ``indptr[i]`` (neighbour i, W'/r = 0, never
     visited by the pair passes) and its ``count[i]`` pairs from ``first[i] = indptr[i] + 1``. The pair passes
     take (``first``, ``count``, ``neighbour``, ``dwr``); a matrix over the pairs is
     (values, ``neighbour[:nnz]``, ``indptr``). Regrown, an eighth above need, only when the support holds more
-    pairs than ever before (never otherwise inside a step)."""
+    pairs than ever before (never otherwise inside a step). The dimension's caches (``PairCache``, 2-D;
+    ``space3d.pairs.PairCache3``) name their counting and filling passes, which take the positions and the box
+    first."""
+
+    @staticmethod
+    def _count_pass(*args) -> None:
+        """support_counts(*geometry, start, index, h, count) of the dimension."""
+        raise NotImplementedError
+
+    @staticmethod
+    def _fill_pass(*args) -> int:
+        """pair_geometry(*geometry, start, index, h, colour, first, count, neighbour, dwr, psi, ĉ) of the
+        dimension: the number of rows whose count was short."""
+        raise NotImplementedError
 
     def __init__(self, n: int):
         self.count = np.zeros(n, np.int32)
@@ -63,6 +76,41 @@ class PairCache:
         """(``first``, ``count``, ``neighbour``), the pair passes' view of the rows."""
         return self.first, self.count, self.neighbour
 
+    def _fill(self, geometry, start, index, h, colour, psi, colour_smoothed, counted: bool) -> None:
+        """``fill`` at ``geometry`` (the positions and the box): ``counted``, ``count`` already holds each row's
+        support pairs (the neighbour list's build counted them), so the counting pass is skipped; a row whose count
+        turns out wrong is never overrun, and the cache is then counted and filled again."""
+        if not counted:
+            self._count_pass(*geometry, start, index, h, self.count)
+        if self._pack(geometry, start, index, h, colour, psi, colour_smoothed) > 0:
+            self._count_pass(*geometry, start, index, h, self.count)
+            if self._pack(geometry, start, index, h, colour, psi, colour_smoothed) > 0:
+                raise RuntimeError("pair cache: support counts disagree with the pairs found")
+
+    def _pack(self, geometry, start, index, h, colour, psi, colour_smoothed) -> int:
+        nnz = row_pointers(self.count, self.first, self.indptr)
+        if nnz >= 2 ** 31:
+            raise ValueError(f"{nnz} matrix entries exceed the 32-bit row pointers of the pair cache")
+        capacity = grown_capacity(self.capacity, nnz)
+        if capacity != self.capacity:
+            self.capacity = capacity
+            self.neighbour = np.zeros(capacity, np.int32)
+            self.dwr = np.zeros(capacity)
+        return self._fill_pass(*geometry, start, index, h, colour, self.first, self.count, self.neighbour, self.dwr,
+                               psi, colour_smoothed)
+
+
+class PairCache(PackedPairs):
+    """The 2-D pairs (``PackedPairs``), with W'(r)/r released and restored around the pressure set-up."""
+
+    @staticmethod
+    def _count_pass(*args) -> None:
+        support_counts(*args)
+
+    @staticmethod
+    def _fill_pass(*args) -> int:
+        return pair_geometry(*args)
+
     def release_kernel_gradients(self) -> None:
         """Free W'(r)/r (two thirds of the cache) while something that needs no pair pass takes much memory: the
         pressure solve's AMG set-up, the step's peak. ``restore_kernel_gradients`` computes it again."""
@@ -76,27 +124,8 @@ class PairCache:
 
     def fill(self, x, y, box, start, index, h, colour, psi, colour_smoothed, counted: bool = False) -> None:
         """Cache the support's pairs of the neighbour list (``start``, ``index``) at x, y, with ψ and ĉ
-        (``pair_geometry``). ``counted``: ``count`` already holds each row's support pairs at x, y (the neighbour
-        list's build counted them, ``NeighborList.build``), so the counting pass is skipped; a row whose count
-        turns out wrong is never overrun, and the cache is then counted and filled again."""
-        if not counted:
-            support_counts(x, y, box, start, index, h, self.count)
-        if self._pack(x, y, box, start, index, h, colour, psi, colour_smoothed) > 0:
-            support_counts(x, y, box, start, index, h, self.count)
-            if self._pack(x, y, box, start, index, h, colour, psi, colour_smoothed) > 0:
-                raise RuntimeError("pair cache: support counts disagree with the pairs found")
-
-    def _pack(self, x, y, box, start, index, h, colour, psi, colour_smoothed) -> int:
-        nnz = row_pointers(self.count, self.first, self.indptr)
-        if nnz >= 2 ** 31:
-            raise ValueError(f"{nnz} matrix entries exceed the 32-bit row pointers of the pair cache")
-        capacity = grown_capacity(self.capacity, nnz)
-        if capacity != self.capacity:
-            self.capacity = capacity
-            self.neighbour = np.zeros(capacity, np.int32)
-            self.dwr = np.zeros(capacity)
-        return pair_geometry(x, y, box, start, index, h, colour, self.first, self.count, self.neighbour, self.dwr,
-                             psi, colour_smoothed)
+        (``pair_geometry``); ``counted`` as in ``PackedPairs._fill`` (``NeighborList.build`` counts them)."""
+        self._fill((x, y, box), start, index, h, colour, psi, colour_smoothed, counted)
 
 
 @njit(cache=True, parallel=True)

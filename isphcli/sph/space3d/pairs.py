@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
-from ..pairs import grown_capacity, row_pointers
+from ..pairs import PackedPairs
 from .kernels import QUINTIC_SUPPORT, quintic_dwdr
 from .neighbors import displacement
 from .operators import (VISCOUS_LAPLACIAN, add_tensor_terms, corrected, density_and_colour_pair,
@@ -25,58 +25,22 @@ from .operators import (VISCOUS_LAPLACIAN, add_tensor_terms, corrected, density_
                         store_inverse, viscous_pair, wall_extrapolation)
 
 
-class PairCache3:
-    """The support's pairs, packed as in the 2-D ``sph.pairs.PairCache``: row i holds a diagonal slot at
-    ``indptr[i]`` (neighbour i, W'/r = 0, never visited by the pair passes) and its ``count[i]`` pairs from
-    ``first[i] = indptr[i] + 1``. The pair passes take (``first``, ``count``, ``neighbour``, ``dwr``); a matrix
-    over the pairs is (values, ``neighbour[:nnz]``, ``indptr``). Regrown, an eighth above need, only when the
-    support holds more pairs than ever before."""
+class PairCache3(PackedPairs):
+    """The 3-D support's pairs, packed as the 2-D ``sph.pairs.PackedPairs`` describes."""
 
-    def __init__(self, n: int):
-        self.count = np.zeros(n, np.int32)
-        self.first = np.zeros(n, np.int32)
-        self.indptr = np.zeros(n + 1, np.int32)
-        self.capacity = 0
-        self.neighbour = np.zeros(0, np.int32)
-        self.dwr = np.zeros(0)
+    @staticmethod
+    def _count_pass(*args) -> None:
+        support_counts(*args)
 
-    @property
-    def nnz(self) -> int:
-        """Entries of a matrix over the pairs: the diagonals and the pairs."""
-        return int(self.indptr[-1])
-
-    @property
-    def pairs(self) -> int:
-        return int(self.count.sum())
-
-    @property
-    def rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(``first``, ``count``, ``neighbour``), the pair passes' view of the rows."""
-        return self.first, self.count, self.neighbour
+    @staticmethod
+    def _fill_pass(*args) -> int:
+        return pair_geometry(*args)
 
     def fill(self, x, y, z, box, start, index, h, colour, psi, colour_smoothed, counted: bool = False) -> None:
         """Cache the support's pairs of the neighbour list (``start``, ``index``) at x, y, z with ψ and ĉ
-        (``pair_geometry``). ``counted``: ``count`` already holds each row's support pairs (``NeighborList3.build``
-        with ``support_count``); a row whose count turns out wrong is never overrun, and the cache is then counted
-        and filled again."""
-        if not counted:
-            support_counts(x, y, z, box, start, index, h, self.count)
-        if self._pack(x, y, z, box, start, index, h, colour, psi, colour_smoothed) > 0:
-            support_counts(x, y, z, box, start, index, h, self.count)
-            if self._pack(x, y, z, box, start, index, h, colour, psi, colour_smoothed) > 0:
-                raise RuntimeError("pair cache: support counts disagree with the pairs found")
-
-    def _pack(self, x, y, z, box, start, index, h, colour, psi, colour_smoothed) -> int:
-        nnz = row_pointers(self.count, self.first, self.indptr)
-        if nnz >= 2 ** 31:
-            raise ValueError(f"{nnz} matrix entries exceed the 32-bit row pointers of the pair cache")
-        capacity = grown_capacity(self.capacity, nnz)
-        if capacity != self.capacity:
-            self.capacity = capacity
-            self.neighbour = np.zeros(capacity, np.int32)
-            self.dwr = np.zeros(capacity)
-        return pair_geometry(x, y, z, box, start, index, h, colour, self.first, self.count, self.neighbour, self.dwr,
-                             psi, colour_smoothed)
+        (``pair_geometry``); ``counted`` as in ``PackedPairs._fill`` (``NeighborList3.build`` with
+        ``support_count``)."""
+        self._fill((x, y, z, box), start, index, h, colour, psi, colour_smoothed, counted)
 
 
 @njit(cache=True, parallel=True)
