@@ -109,16 +109,31 @@ def _adjacent_cell(c, a, n, periodic):
 def _scan(x, y, box, reach, ny, nx, cell_start, cell_particles, particle_cell, start, index, fill, support,
           support_count):
     """Count (fill=False) or write (fill=True) the neighbours of every particle; while writing, also count those
-    with 0 < r < support into ``support_count`` unless it is empty (the pair cache's test, on the same r)."""
+    with 0 < r < support into ``support_count`` unless it is empty (the pair cache's test, on the same r).
+
+    Branch-free over the candidates: once the particles are disordered, whether a candidate lies within the reach
+    is unpredictable, and a branch on it cost the scan three times its time on the lattice (docs/results.md,
+    Speed and memory of the step, the neighbour scan). Each candidate is stored at the row's next slot and the slot
+    advanced only for a neighbour, so a later neighbour overwrites a rejected candidate; nothing is stored past the
+    row's end. The support test takes the exact r only for the rare candidate whose r² lies within round-off of
+    the support's square, so it is the pair cache's test without a square root per candidate.
+    """
     lo_x, lo_y, len_x, len_y, per_x, per_y = box
     r2max = reach * reach
     counting = fill and support_count.shape[0] > 0
+    s2_low = (support * (1.0 - 1e-12)) ** 2
+    s2_high = (support * (1.0 + 1e-12)) ** 2
+    s2_middle = 0.5 * (s2_low + s2_high)
+    s2_band = 0.5 * (s2_high - s2_low)
     for i in prange(x.shape[0]):
         c = particle_cell[i]
         cx = c // ny
         cy = c % ny
         w = start[i] if fill else 0
+        end = start[i + 1] if fill else 0
         inside = 0
+        xi = x[i]
+        yi = y[i]
         for a in range(3):
             mx = _adjacent_cell(cx, a, nx, per_x)
             if mx < 0:
@@ -130,19 +145,19 @@ def _scan(x, y, box, reach, ny, nx, cell_start, cell_particles, particle_cell, s
                 cc = mx * ny + my
                 for s in range(cell_start[cc], cell_start[cc + 1]):
                     j = cell_particles[s]
-                    if j == i:
-                        continue
-                    dx = minimum_image(x[i] - x[j], len_x, per_x)
-                    dy = minimum_image(y[i] - y[j], len_y, per_y)
+                    dx = minimum_image(xi - x[j], len_x, per_x)
+                    dy = minimum_image(yi - y[j], len_y, per_y)
                     r2 = dx * dx + dy * dy
-                    if r2 < r2max:
-                        if fill:
+                    listed = (r2 < r2max) & (j != i)
+                    if fill:
+                        if w < end:
                             index[w] = j
-                            if counting:
+                        if counting:
+                            inside += listed & (r2 > 0.0) & (r2 < s2_low)
+                            if abs(r2 - s2_middle) <= s2_band:
                                 r = math.sqrt(r2)
-                                if r > 0.0 and r < support:
-                                    inside += 1
-                        w += 1
+                                inside += listed & (r < support)
+                    w += listed
         if not fill:
             start[i + 1] = w
         elif counting:
