@@ -27,6 +27,7 @@ from .fields import ParticleFields, ParticleRoles
 from .near_contact import NearContact
 from .projection import PressureProjection
 from .rigid_update import RigidUpdate
+from .sequence import StageSequence
 from .settings import StepSettings
 from .shifting import PredictedPositions
 from .timer import PhaseTimer
@@ -62,12 +63,8 @@ class StepSnapshot:
     contact_steps: int
 
 
-class StepSolver:
-    """The stages of one step, composed in order."""
-
-    STAGES = ("roles", "fields", "positions", "viscous", "projection", "rigid", "contact")
-    # the particles, the bodies and the neighbour list are restart state as a whole
-    STATE_OWNERS = ("particles", "bodies", "nl")
+class StepSolver(StageSequence):
+    """The stages of one step, composed in order (``StageSequence.STAGES``)."""
 
     def __init__(self, config: CaseConfig, setup: Setup):
         limit_blas_threads()
@@ -90,54 +87,6 @@ class StepSolver:
         self.nl = self.fields.neighbours
         self.pairs = self.fields.pairs
         self.timer = PhaseTimer()
-
-    # -- restart state ----------------------------------------------------------------------------
-    def stage_arrays(self, kind: str) -> dict[str, object]:
-        """Each array name of ``kind`` ('STATE' or 'SETUP') with the stage that holds it."""
-        owners = {}
-        for name in self.STAGES:
-            stage = getattr(self, name)
-            for array in getattr(stage, kind):
-                if array in owners:
-                    raise ValueError(f"two stages declare {kind} array {array!r}")
-                owners[array] = stage
-        return owners
-
-    def restart_state(self) -> dict[str, np.ndarray]:
-        """The arrays of a restart, named ``owner.attribute``: ``solver.NAME`` for a stage's declared state
-        (``solver.p_previous``), and every array of the particles, the bodies and the neighbour list."""
-        out = {f"solver.{name}": getattr(stage, name) for name, stage in self.stage_arrays("STATE").items()}
-        for owner_name in self.STATE_OWNERS:
-            owner = getattr(self, owner_name)
-            items = vars(owner).items() if not hasattr(owner, "__dataclass_fields__") else (
-                (f, getattr(owner, f)) for f in owner.__dataclass_fields__)
-            out.update({f"{owner_name}.{k}": v for k, v in items if isinstance(v, np.ndarray)})
-        return out
-
-    def use_settings(self, settings: StepSettings) -> None:
-        """Every stage steps with ``settings`` from now on (a test compares two predictors from one state)."""
-        self.settings = settings
-        for name in self.STAGES:
-            stage = getattr(self, name)
-            if hasattr(stage, "settings"):
-                stage.settings = settings
-
-    def linear_solvers(self) -> dict[str, object]:
-        """The linear solvers the config uses, by name: a restart keeps their state."""
-        built = {"pressure": self.projection.solver, "viscous": self.viscous.solver,
-                 "coupled": self.viscous.coupled_solver}
-        return {name: solver for name, solver in built.items() if solver is not None}
-
-    def statistics(self) -> dict[str, float]:
-        """The last step's solver statistics (a restart keeps them for the first sample after it)."""
-        return {"pressure_iterations": int(self.projection.iterations),
-                "pressure_residual": float(self.projection.residual),
-                "viscous_iterations": int(self.viscous.iterations)}
-
-    def restore_statistics(self, values: dict) -> None:
-        self.projection.iterations = int(values.get("pressure_iterations", 0))
-        self.projection.residual = float(values.get("pressure_residual", 0.0))
-        self.viscous.iterations = int(values.get("viscous_iterations", 0))
 
     # -- time step --------------------------------------------------------------------------------
     def time_step(self) -> float:
