@@ -2,8 +2,8 @@
 ``studies/comparisons/ten_cate.py``, docs/space3d_reference.md) in units of the sphere's diameter (issue #37,
 item 3, groundwork; docs/space3d.md, The ten Cate set-up).
 
-Nothing runs it yet: there is no 3-D time step, config or case builder that calls ``sphere_in_box``; the tests
-and ``benchmarks/tencate_setup.py`` are its only callers.
+The 3-D time step (``step/space3d``) runs it, from Python: there is no 3-D config or case builder that calls
+``sphere_in_box`` yet. ``closed_box`` is the same box without a body.
 
 What it builds, as ``cases/builders.py::build`` builds the 2-D ``Setup``:
 
@@ -134,3 +134,26 @@ def sphere_in_box(resolution: float, box_size=TEN_CATE_BOX, centre_height: float
         ref=centre[None, :].copy(), diameter=float(diameter), box=lattice.box, dx=dx, h=h, layers=int(layers),
         counts=counts, box_size=tuple(float(b) for b in box_size), fluid_box=fluid_box, walls=walls,
     )
+
+
+def closed_box(resolution: float, box_size, h_ratio: float = 1.0, layers: int | None = None,
+               diameter: float = 1.0) -> Setup3:
+    """A closed box of fluid with no body, as ``sphere_in_box`` builds it (same lattice, walls and units, Δx =
+    ``diameter``/``resolution``): the hydrostatic box of the 3-D step's tests."""
+    dx = diameter / float(resolution)
+    h = h_ratio * dx
+    if layers is None:
+        layers = int(math.ceil(QUINTIC_SUPPORT * h_ratio - 1e-9))
+    counts = tuple(max(1, int(round(length / dx))) for length in box_size)
+    fluid_box = tuple(c * dx for c in counts)
+    lattice = walled_lattice(counts, dx, layers)
+    n = lattice.n
+    zeros = np.zeros(n)
+    return Setup3(
+        x=lattice.x, y=lattice.y, z=lattice.z, phase=np.where(lattice.is_wall, WALL, FLUID).astype(np.int8),
+        body=np.full(n, -1, np.int32), volume=np.full(n, dx ** 3), offset_x=zeros, offset_y=zeros.copy(),
+        offset_z=zeros.copy(), wall_axis=lattice.wall_axis, wall_plane=lattice.wall_plane,
+        body_start=np.zeros(1, np.int64), body_particles=np.zeros(0, np.int64), ref=np.zeros((0, 3)),
+        diameter=float(diameter), box=lattice.box, dx=dx, h=h, layers=int(layers), counts=counts,
+        box_size=tuple(float(b) for b in box_size), fluid_box=fluid_box,
+        walls=tuple((a, p) for a in range(3) for p in (0.0, fluid_box[a])))
