@@ -98,8 +98,9 @@ def measure(resolution: float, steps: int, warm_steps: int, viscous: str, reynol
     return {
         "resolution": resolution, "viscous": viscous, "threads": numba.get_num_threads(), "particles": solver.n,
         "phases_count": P.counts_by_phase(), "listed_pairs": nl.pairs, "support_pairs": solver.pairs.pairs,
-        "steps": steps, "wall_time_s": wall, "ms_per_step": 1e3 * per_step, "particle_steps_per_s": solver.n / per_step,
-        "pressure_iterations_mean": float(np.mean(pressure_its)), "viscous_iterations_mean": float(np.mean(viscous_its)),
+        "steps": steps, "wall_time_s": wall, "ms_per_step": 1e3 * per_step,
+        "particle_steps_per_s": solver.n / per_step, "pressure_iterations_mean": float(np.mean(pressure_its)),
+        "viscous_iterations_mean": float(np.mean(viscous_its)),
         "fused_pass_ms": 1e3 * pass_s, "pass_equivalents": per_step / pass_s, "build_s": build_s,
         "warm_up_s": warm_s, "sphere_w": float(solver.bodies.velocity[0, 2]),
         "phases": {k: v / total for k, v in sorted(totals.items(), key=lambda kv: -kv[1])},

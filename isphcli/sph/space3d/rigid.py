@@ -1,6 +1,7 @@
 """Rigid bodies in three dimensions: the projection of a body's particle velocities to rigid motion (Eqs. 9, 10,
 11, 12 with the inertia tensor), the body's orientation as a unit quaternion, rigid placement from body-frame
-offsets and the force and torque diagnostic. The counterparts of ``sph/rigid.py``; the 3-D step calls them (``step/space3d/rigid_update.py``).
+offsets and the force and torque diagnostic. The counterparts of ``sph/rigid.py``; the 3-D step calls
+them (``step/space3d/rigid_update.py``).
 
 A body's particles are ``body_particles[body_start[b]:body_start[b+1]]`` (the CSR of ``sph/rigid.py``).
 Particle arrays are SoA float64 (x, y, z, u, v, w, the projection's weights); body arrays are rows of one body:
