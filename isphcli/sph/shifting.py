@@ -25,13 +25,14 @@ def shifting_displacement(x, y, box, start, index, support, movable, coefficient
         for k in range(start[i], start[i + 1]):
             j = index[k]
             dx, dy, r = separation(x, y, i, j, len_x, len_y, per_x, per_y)
-            if r <= 0.0 or r >= support:
-                continue
-            r3 = r * r * r
-            sx += dx / r3
-            sy += dy / r3
-            rsum += r
-            count += 1
+            # no branch on the support test: unpredictable once the particles are disordered (as in the
+            # neighbour scan); a pair outside adds exact zeros, so the sums are bitwise those of a skipped pair
+            inside = (r > 0.0) & (r < support)
+            r3 = max(r * r * r, 1e-300)
+            sx += (dx / r3) * inside
+            sy += (dy / r3) * inside
+            rsum += r * inside
+            count += inside
         if count == 0:
             continue
         rbar = rsum / count
