@@ -109,6 +109,11 @@ class CarriedPressure(str, Enum):
     filtered = "filtered"
 
 
+class ParticleMotion(str, Enum):
+    moving = "moving"
+    frozen = "frozen"
+
+
 class LaplacianNormalisation(str, Enum):
     correction_tensor = "correction_tensor"
     second_moment = "second_moment"
@@ -320,6 +325,13 @@ class Numerics(_Strict):
         "the particle scale, which the Laplacian and ∇·∇ see differently and which 'whole' carries into p^{n+1} "
         "at every step, is dropped and a time-step series no longer drifts with the number of steps "
         "(docs/method.md, Carried pressure)",
+    )
+    particle_motion: ParticleMotion = _field(
+        ParticleMotion.moving,
+        "'moving': the particles move (Eqs. 19, 20, 26); 'frozen', a diagnostic: every particle keeps its initial "
+        "position (no shifting, the operators at rⁿ) while the velocities, the pressure and the bodies' U, Ω evolve, "
+        "so that a run reaches the discrete steady flow of the initial configuration, free of the transients and "
+        "the disorder that moving particles bring (docs/method.md, Frozen particles)",
     )
     divergence_relaxation: float | None = _field(
         None,

@@ -60,14 +60,20 @@ class RigidUpdate:
         B.ref_x += 0.5 * dt * (B.u + self.new_u)
         B.ref_y += 0.5 * dt * (B.v + self.new_v)
         B.theta += 0.5 * dt * (B.omega + self.new_omega)
-        B.u[:] = self.new_u
-        B.v[:] = self.new_v
-        B.omega[:] = self.new_omega
         box = self.box_geometry
         if box.periodic_x:
             B.ref_x[:] = box.lo_x + (B.ref_x - box.lo_x) % box.len_x
         if box.periodic_y:
             B.ref_y[:] = box.lo_y + (B.ref_y - box.lo_y) % box.len_y
         place_bodies(F, B.ref_x, B.ref_y, B.theta, P.x, P.y)
+        self.set_body_velocities()
+
+    def set_body_velocities(self) -> None:
+        """Uⁿ⁺¹, Ωⁿ⁺¹ as the bodies' velocities and their particles' rigid velocities, where the bodies stand
+        (``move_bodies`` after moving them; alone with numerics.particle_motion 'frozen')."""
+        F, B, P = self.fields, self.fields.bodies, self.fields.particles
+        B.u[:] = self.new_u
+        B.v[:] = self.new_v
+        B.omega[:] = self.new_omega
         rigid.set_rigid_velocities(P.x, P.y, B.start, B.particles, B.ref_x, B.ref_y, F.box, B.u, B.v, B.omega,
                                    self.roles.all_bodies, P.u, P.v)

@@ -7,7 +7,7 @@ import math
 from dataclasses import dataclass
 
 from ..config.models import (BodyForceLimit, BodyMass, CarriedPressure, CaseConfig, ContactModel, FluidMass,
-                             GravityForm, LaplacianNormalisation, OperatorPositions, PressureProjection,
+                             GravityForm, LaplacianNormalisation, OperatorPositions, ParticleMotion, PressureProjection,
                              ProjectionWeights, Scheme, ViscousForm, ViscousIntegration)
 from ..sph import operators as op
 from ..sph import properties
@@ -64,6 +64,7 @@ class StepSettings:
     shift_coefficient: float
     implicit: bool
     use_predicted: bool
+    frozen: bool  # numerics.particle_motion 'frozen': no position moves
     mass_weights: bool
     body_mass: BodyMass
     lattice_fluid_mass: bool
@@ -89,6 +90,7 @@ class StepSettings:
         contact = config.contact
         gx, gy = map(float, phys.gravity)
         reduced = phys.gravity_form is GravityForm.reduced
+        frozen = num.particle_motion is ParticleMotion.frozen
         return cls(
             h=num.h, dx=num.dx, support=QUINTIC_SUPPORT * num.h, neighbour_skin=num.neighbor_skin * num.h,
             eta2=op.eta_squared(num.h), reynolds=phys.reynolds,
@@ -102,9 +104,9 @@ class StepSettings:
             reduce_x=reduced and not config.domain.periodic_x, reduce_y=reduced and not config.domain.periodic_y,
             rho_fluid=1.0, rho_solid=phys.density_ratio, mu_fluid=1.0, mu_solid=num.viscosity_ratio,
             scheme=properties.WHM if num.scheme is Scheme.WHM else properties.WAM, blend_density=num.blend_density,
-            cfl=num.cfl, dt_max=num.dt_max, shift_coefficient=num.shifting,
+            cfl=num.cfl, dt_max=num.dt_max, shift_coefficient=0.0 if frozen else num.shifting,
             implicit=num.viscous is ViscousIntegration.implicit,
-            use_predicted=num.operator_positions is OperatorPositions.predicted,
+            use_predicted=num.operator_positions is OperatorPositions.predicted and not frozen, frozen=frozen,
             mass_weights=num.projection_weights is ProjectionWeights.mass,
             body_mass=num.body_mass,
             lattice_fluid_mass=num.fluid_mass is FluidMass.lattice,

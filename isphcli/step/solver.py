@@ -154,10 +154,14 @@ class StepSolver(StageSequence):
             if touching:
                 self.contact.contact_steps[0] += 1
         T.start("positions")
-        integ.final_positions(P.x, P.y, V.u_old, V.v_old, P.u, P.v, self.positions.shift_x, self.positions.shift_y,
-                              P.phase, dt, self.box)
-        if B.count:
-            self.rigid.move_bodies(dt)
+        if self.settings.frozen:
+            if B.count:
+                self.rigid.set_body_velocities()
+        else:
+            integ.final_positions(P.x, P.y, V.u_old, V.v_old, P.u, P.v, self.positions.shift_x,
+                                  self.positions.shift_y, P.phase, dt, self.box)
+            if B.count:
+                self.rigid.move_bodies(dt)
         T.start("checks")
         check_stability(self.fields, self.fluid_bounds, self.box_geometry)
         self.contact.check_no_overlap()

@@ -1,0 +1,92 @@
+"""The creeping settling on frozen particles (numerics.particle_motion 'frozen'): the discrete steady settling
+speed of the initial configuration, and how it moves with the time step.
+
+    python benchmarks/frozen_settling.py [--resolution 10] [--dt 0.0125 0.00625 ...] [--set KEY=VALUE ...]
+                                         [--tolerance 1e-7] [--max-steps 1500] [--json]
+
+configs/sdd_creeping.yaml (the disc on the axis of the closed 8 × 32 box, Re = 0.1, λ_μ = 100) with the
+particles frozen. The first step size runs from rest until the speed is steady; each later one continues from the
+steady state of the one before (the flow is already steady, so only the discrete fixed point moves), until the
+speed changes by less than ``--tolerance`` (relative) over 50 steps. Prints, per step size, the steps taken, the
+fixed point's error against the exact Stokes speed of the box (isphcli/creeping_flow.py) and r = νΔt/Δx², the
+step over the fluid's viscous time across one particle spacing (docs/results.md, SDD in creeping flow: frozen
+particles).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from isphcli.cases.builders import build  # noqa: E402
+from isphcli.config.validation import config_from_mapping  # noqa: E402
+from isphcli.step import StepSolver  # noqa: E402
+from isphcli.studies.comparisons.settling import stokes_settling_speed  # noqa: E402
+
+WINDOW = 50
+
+
+def fixed_points(resolution: float, steps: list[float], overrides: dict, tolerance: float, max_steps: int):
+    raw = yaml.safe_load((ROOT / "configs" / "sdd_creeping.yaml").read_text())
+    settings = {"numerics.resolution": resolution, "numerics.viscous_form": "body_relative",
+                "numerics.carried_pressure": "filtered", "numerics.particle_motion": "frozen", **overrides}
+    config = config_from_mapping(raw, settings, file="configs/sdd_creeping.yaml")
+    stokes = stokes_settling_speed(config.model_dump(mode="json"))
+    solver = StepSolver(config, build(config))
+    nu = 1.0 / config.physics.reynolds  # the fluid's μ_f/(ρ_f Re), with ρ_f = μ_f = 1
+    rows = []
+    for dt in steps:
+        started = time.perf_counter()
+        history = []
+        for n in range(max_steps):
+            solver.advance(dt)
+            history.append(-float(solver.bodies.v[0]))
+            if n >= WINDOW and abs(history[-1] - history[-1 - WINDOW]) < tolerance * abs(history[-1]):
+                break
+        rows.append(dict(dt=dt, r=nu * dt / config.numerics.dx ** 2, steps=len(history),
+                         converged=len(history) < max_steps, error_percent=100.0 * (history[-1] / stokes - 1.0),
+                         wall_s=round(time.perf_counter() - started, 1)))
+        print(json.dumps(rows[-1]), flush=True)
+    return dict(particles=solver.n, resolution=resolution, overrides=overrides, rows=rows)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--resolution", type=float, default=10.0)
+    parser.add_argument("--dt", type=float, nargs="+", default=[0.0125, 0.00625, 0.003125, 0.0015625])
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    parser.add_argument("--tolerance", type=float, default=1e-7)
+    parser.add_argument("--max-steps", type=int, default=1500)
+    parser.add_argument("--threads", type=int, default=None)
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    if args.threads:
+        import numba
+
+        numba.set_num_threads(args.threads)
+    overrides = {}
+    for item in args.set:
+        key, value = item.split("=", 1)
+        overrides[key] = yaml.safe_load(value)
+    result = fixed_points(args.resolution, args.dt, overrides, args.tolerance, args.max_steps)
+    print(f"particles {result['particles']}, D/Δx = {args.resolution:g}")
+    print("| Δt | r = νΔt/Δx² | steps | error of the fixed point | wall (s) |")
+    print("|---|---|---|---|---|")
+    for row in result["rows"]:
+        mark = "" if row["converged"] else " (not steady)"
+        print(f"| {row['dt']:g} | {row['r']:.3g} | {row['steps']} | {row['error_percent']:+.4f} %{mark} | "
+              f"{row['wall_s']} |")
+    if args.json:
+        print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main()
