@@ -78,16 +78,22 @@ def _bin_particles(x, y, z, box, cell, ncell, cell_start, cell_particles, partic
 def _scan(x, y, z, box, reach, ncell, cell_start, cell_particles, particle_cell, start, index, fill, support,
           support_count):
     """Count (fill=False) or write (fill=True) the neighbours of every particle; while writing, also count those
-    with 0 < r < support into ``support_count`` unless it is empty (the pair cache's test, on the same r)."""
+    with 0 < r < support into ``support_count`` unless it is empty (the pair cache's test, on the same r).
+    Branch-free over the candidates, as the 2-D ``sph/neighbors.py::_scan`` (whose docstring says why)."""
     nx, ny, nz = ncell
     r2max = reach * reach
     counting = fill and support_count.shape[0] > 0
+    s2_low = (support * (1.0 - 1e-12)) ** 2
+    s2_high = (support * (1.0 + 1e-12)) ** 2
+    s2_middle = 0.5 * (s2_low + s2_high)
+    s2_band = 0.5 * (s2_high - s2_low)
     for i in prange(x.shape[0]):
         c = particle_cell[i]
         cz = c % nz
         cy = (c // nz) % ny
         cx = c // (ny * nz)
         w = start[i] if fill else 0
+        end = start[i + 1] if fill else 0
         inside = 0
         for a in range(3):
             mx = _adjacent_cell(cx, a, nx, box[6])
@@ -104,18 +110,18 @@ def _scan(x, y, z, box, reach, ncell, cell_start, cell_particles, particle_cell,
                     cc = (mx * ny + my) * nz + mz
                     for s in range(cell_start[cc], cell_start[cc + 1]):
                         j = cell_particles[s]
-                        if j == i:
-                            continue
                         dx, dy, dz = displacement(x, y, z, i, j, box)
                         r2 = dx * dx + dy * dy + dz * dz
-                        if r2 < r2max:
-                            if fill:
+                        listed = (r2 < r2max) & (j != i)
+                        if fill:
+                            if w < end:
                                 index[w] = j
-                                if counting:
+                            if counting:
+                                inside += listed & (r2 > 0.0) & (r2 < s2_low)
+                                if abs(r2 - s2_middle) <= s2_band:
                                     r = math.sqrt(r2)
-                                    if r > 0.0 and r < support:
-                                        inside += 1
-                            w += 1
+                                    inside += listed & (r < support)
+                        w += listed
         if not fill:
             start[i + 1] = w
         elif counting:
