@@ -3,7 +3,7 @@ the viscosity field non-uniform), for each pressure solver.
 
     python benchmarks/step_cost.py [--steps 200] [--jacobi-steps N] [--resolution 18] [--viscous implicit]
                                    [--viscous-form laplacian] [--checkpoint RUN.ckpt.npz]
-                                   [--threads N] [--set KEY=VALUE ...] [--json]
+                                   [--threads N] [--clock wall|cpu] [--set KEY=VALUE ...] [--json]
 
 Prints particles, steps, wall time per step, particle-steps per second, pair interactions per second of
 the two heaviest neighbour passes (the pair-geometry pass and the cached viscous sum), the share of each
@@ -81,13 +81,18 @@ def density_pass(x, y, box, start, index, h, psi):
         psi[i] = s
 
 
+# the clock of every timing here: the wall clock, or with --clock cpu the process's CPU time, which other jobs'
+# time slices do not inflate (one thread only, where CPU time is the step's own)
+CLOCK = time.perf_counter
+
+
 def seconds_per_call(fn, reps=20) -> float:
-    """Mean wall time of ``fn()`` over ``reps`` calls after one untimed call."""
+    """Mean time of ``fn()`` over ``reps`` calls after one untimed call."""
     fn()
-    t1 = time.perf_counter()
+    t1 = CLOCK()
     for _ in range(reps):
         fn()
-    return (time.perf_counter() - t1) / reps
+    return (CLOCK() - t1) / reps
 
 
 def _peak_rss_bytes() -> int:
@@ -131,19 +136,20 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
             solver.nl.build(solver.particles.x, solver.particles.y)
     n = solver.n
 
-    t0 = time.perf_counter()
+    solver.timer.clock = CLOCK
+    t0 = CLOCK()
     solver.advance(solver.time_step())  # compiles (or loads from the cache) every kernel
-    first = time.perf_counter() - t0
+    first = CLOCK() - t0
     for _ in range(max(0, warm_steps - 1)):  # the disc starts moving, the solvers' warm starts settle
         solver.advance(solver.time_step())
     solver.timer.totals.clear()
     builds_before = solver.nl.builds
     iterations = []
-    t0 = time.perf_counter()
+    t0 = CLOCK()
     for _ in range(steps):
         solver.advance(solver.time_step())
         iterations.append(solver.projection.iterations)
-    wall = time.perf_counter() - t0
+    wall = CLOCK() - t0
     per_step = wall / steps
     builds_timed = solver.nl.builds - builds_before
     B = solver.bodies
@@ -186,6 +192,7 @@ def measure(solver_name: str, steps: int, resolution: float, viscous: str, threa
         "from": (f"checkpoint {checkpoint} (t = {state.loop.t:g}, step {state.loop.step})" if state is not None
                  else "rest"),
         "threads": numba.get_num_threads(),
+        "clock": "cpu" if CLOCK is time.process_time else "wall",
         "particles": n,
         "pairs": listed_pairs,
         "support_pairs": support_pairs,
@@ -230,7 +237,14 @@ def main(argv=None) -> int:
     ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                     help="override a config key (repeatable), e.g. --set numerics.neighbor_skin=0.5")
     ap.add_argument("--json", action="store_true", help="one JSON object per solver")
+    ap.add_argument("--clock", choices=["wall", "cpu"], default="wall",
+                    help="time with the wall clock or the process's CPU time (needs --threads 1)")
     args = ap.parse_args(argv)
+    if args.clock == "cpu":
+        if args.threads != 1:
+            ap.error("--clock cpu needs --threads 1: with more threads the CPU time is theirs summed")
+        global CLOCK
+        CLOCK = time.process_time
     from isphcli.config.overrides import parse_set_options
 
     overrides = parse_set_options(args.overrides)
@@ -246,7 +260,7 @@ def main(argv=None) -> int:
             print(json.dumps(r))
             continue
         print(f"pressure solver {r['solver']} (viscous {r['viscous']}, {r['viscous_form']} form, "
-              f"{r['threads']} threads, from {r['from']})")
+              f"{r['threads']} threads, {r['clock']} clock, from {r['from']})")
         print(f"  particles                {r['particles']:>12,d}")
         print(f"  neighbour pairs          {r['pairs']:>12,d}  (listed, skin included)")
         print(f"  pairs in support         {r['support_pairs']:>12,d}  (cached)")

@@ -7,13 +7,16 @@ from collections import defaultdict
 
 
 class PhaseTimer:
-    def __init__(self):
+    """``clock``: the wall clock by default; a benchmark may set ``time.process_time`` (one thread)."""
+
+    def __init__(self, clock=time.perf_counter):
+        self.clock = clock
         self.totals = defaultdict(float)
         self._t = None
         self._name = None
 
     def start(self, name):
-        now = time.perf_counter()
+        now = self.clock()
         if self._name is not None:
             self.totals[self._name] += now - self._t
         self._name = name
