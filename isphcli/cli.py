@@ -494,8 +494,14 @@ def report(
         if data.sample_time is None:
             print("isph report: no sample time given (--sample-time): each case is read at its last sample",
                   file=sys.stderr)
+        if reference is None and data.reference == "ten_cate":
+            print("isph report: compared with ten Cate et al. (2002), the 3-D case's benchmark (docs/cases.md, "
+                  "ten Cate)", file=sys.stderr)
         columns, rows = rep.build_table(data)
         print(rep.text_table(columns, rows))
+        settling = rep.settling_text(data)
+        if settling is not None:
+            print(f"\nsettling series (speed = −w, positive downwards; gap to the bottom):\n\n{settling}")
         uq = rep.uq_tables(data, rows)
         if uq is not None:
             from .studies.uq import design_note
@@ -511,6 +517,11 @@ def report(
                 Path(csv_path).parent.mkdir(parents=True, exist_ok=True)  # as --plots creates its directory
                 rep.write_csv(Path(csv_path), columns, rows)
                 print(f"isph report: {len(rows)} row(s) -> {csv_path}", file=sys.stderr)
+                series_columns, series_rows = rep.settling_table(data.cases)
+                if series_rows:
+                    target = rep.settling_csv_path(Path(csv_path))
+                    rep.write_csv(target, series_columns, series_rows)
+                    print(f"isph report: {len(series_rows)} row(s) -> {target}", file=sys.stderr)
                 if uq is not None:
                     for target, (cols, table) in zip(rep.uq_csv_paths(Path(csv_path)), ((stat_columns, stats),
                                                                                       (index_columns, index))):

@@ -72,8 +72,9 @@ def final_positions(record: RunRecord) -> str:
     if not record.time:
         return "no samples"
     t = record.time[-1]
-    parts = [f"{name} ({record.body_x[-1][k]:.4f}, {record.body_y[-1][k]:.4f})"
-             for k, name in enumerate(record.body_names)]
+    three = len(record.body_z) == len(record.time)  # a 3-D run: z too
+    parts = [f"{name} ({record.body_x[-1][k]:.4f}, {record.body_y[-1][k]:.4f}"
+             + (f", {record.body_z[-1][k]:.4f}" if three else "") + ")" for k, name in enumerate(record.body_names)]
     return f"at t = {t:.4g}: " + (", ".join(parts) if parts else "no bodies")
 
 
@@ -207,7 +208,10 @@ class RunReporter:
         for phase, seconds in (record.phase_times_s or {}).items():
             table.add_row(f"time in {phase}", format_duration(seconds))
         for k, name in enumerate(record.body_names):
-            if record.time:
+            if record.time and len(record.body_z) == len(record.time):
+                table.add_row(f"{name} final", f"x = {record.body_x[-1][k]:.5f}, y = {record.body_y[-1][k]:.5f}, "
+                                               f"z = {record.body_z[-1][k]:.5f}, w = {record.body_w[-1][k]:.5f}")
+            elif record.time:
                 table.add_row(f"{name} final", f"x = {record.body_x[-1][k]:.5f}, y = {record.body_y[-1][k]:.5f}, "
                                                f"u = {record.body_u[-1][k]:.5f}, v = {record.body_v[-1][k]:.5f}")
         if divergence is not None:

@@ -61,6 +61,17 @@ class RunRecord:
     body_contact_torque: list[np.ndarray] = field(default_factory=list)
     body_gap: list[np.ndarray] = field(default_factory=list)  # smallest gap to another body since the last sample
     body_wall_gap: list[np.ndarray] = field(default_factory=list)  # smallest gap to a wall since the last sample
+    # 3-D only (a case with domain.depth): z, the third components of the vectors, and the gap to the bottom
+    body_z: list[np.ndarray] = field(default_factory=list)
+    body_w: list[np.ndarray] = field(default_factory=list)
+    body_omega_x: list[np.ndarray] = field(default_factory=list)
+    body_omega_y: list[np.ndarray] = field(default_factory=list)
+    body_omega_z: list[np.ndarray] = field(default_factory=list)
+    body_fz: list[np.ndarray] = field(default_factory=list)
+    body_torque_x: list[np.ndarray] = field(default_factory=list)
+    body_torque_y: list[np.ndarray] = field(default_factory=list)
+    body_torque_z: list[np.ndarray] = field(default_factory=list)
+    body_bottom_gap: list[np.ndarray] = field(default_factory=list)  # sphere surface to the bottom wall z = 0
     dt: list[float] = field(default_factory=list)
     pressure_iterations: list[int] = field(default_factory=list)
     pressure_residual: list[float] = field(default_factory=list)

@@ -4,6 +4,11 @@
 ``completed``, ``failed: REASON`` or ``interrupted`` and everything sampled until then. Particle frames go to
 a ``FrameSink`` (``record.py``): kept in the record by default, streamed to the run file by the command line
 and the sweeps.
+
+A 3-D config (``domain.depth`` set) runs ``step.space3d.StepSolver3`` over ``cases.space3d.setup_from_config``
+in the same loop: the same time-step control, sampling, progress, checkpoints and failure handling; its samples
+add z, the vectors' third components and the gap to the bottom (``_sample3``), and it writes no particle frames
+(the config refuses them: docs/cases.md, ten Cate).
 """
 
 from __future__ import annotations
@@ -13,24 +18,59 @@ import math
 import time
 from typing import Callable
 
+import numpy as np
 
 from .cases.builders import Setup, build
-from .config.models import CaseConfig
+from .cases.space3d import Setup3, setup_from_config
+from .config.models import CaseConfig, GravityForm
 from .record import WRITE_FAILED, FrameSink, FrameSinkError, KeepFrames, ProgressInfo, RunRecord
 from .step import SimulationUnstable, StepSolver
+from .step.space3d import StepSolver3
 
 TIME_EPS = 1e-9
 
 
-def build_setup(config: CaseConfig) -> Setup:
-    """The initial particles, walls and bodies of ``config`` (built once; pass it on to ``run_simulation``)."""
-    return build(config)
+def build_setup(config: CaseConfig) -> Setup | Setup3:
+    """The initial particles, walls and bodies of ``config`` (built once; pass it on to ``run_simulation``): a
+    ``Setup`` in 2-D, a ``Setup3`` in 3-D."""
+    return setup_from_config(config) if config.dimension == 3 else build(config)
 
 
-def describe_setup(config: CaseConfig, setup: Setup | None = None) -> dict:
+def make_solver(config: CaseConfig, setup: Setup | Setup3):
+    """The step solver of ``config``'s dimension over ``setup``."""
+    if config.dimension == 2:
+        return StepSolver(config, setup)
+    ph = config.physics
+    solver = StepSolver3(setup, ph.reynolds, ph.density_ratio, gravity=ph.gravity,
+                         reduced_gravity=ph.gravity_form is GravityForm.reduced, numerics=config.numerics)
+    solver.bodies.names[:] = [b.name for b in config.bodies]
+    return solver
+
+
+def describe_setup(config: CaseConfig, setup: Setup | Setup3 | None = None) -> dict:
     """What a run will be: particle counts by phase, spacing, groups and solver settings."""
-    setup = setup if setup is not None else build(config)
+    setup = setup if setup is not None else build_setup(config)
     n = config.numerics
+    if isinstance(setup, Setup3):
+        return {
+            "case": config.case or "",
+            "dimension": 3,
+            "particles": setup.n,
+            "by_phase": setup.counts_by_phase(),
+            "bodies": {b.name: int(setup.body_start[k + 1] - setup.body_start[k])
+                       for k, b in enumerate(config.bodies)},
+            "fluid_box": [round(v, 6) for v in setup.fluid_box],
+            "dx": setup.dx,
+            "h": setup.h,
+            "wall_layers": setup.layers,
+            "groups": config.dimensionless_groups(),
+            "scheme": n.scheme.value,
+            "viscous": n.viscous.value,
+            "pressure_solver": n.pressure_solver.value,
+            "pressure_tolerance": n.pressure_tolerance,
+            "cfl": n.cfl,
+            "end_time": config.time.end,
+        }
     return {
         "case": config.case or "",
         "particles": setup.particles.count,
@@ -55,7 +95,11 @@ _RECORD_SERIES_OF = {"contact_fx": "body_contact_fx", "contact_fy": "body_contac
                      "contact_torque": "body_contact_torque"}
 
 
-def _sample(record: RunRecord, solver: StepSolver, t: float, dt: float, sink: FrameSink) -> None:
+def _sample(record: RunRecord, solver: StepSolver | StepSolver3, t: float, dt: float, sink: FrameSink) -> None:
+    if isinstance(solver, StepSolver3):
+        _sample3(record, solver, t, dt)
+        sink.sample(record)
+        return
     B = solver.bodies
     snap = solver.snapshot()
     solver.contact.start_window()
@@ -70,6 +114,28 @@ def _sample(record: RunRecord, solver: StepSolver, t: float, dt: float, sink: Fr
     for field in dataclasses.fields(snap):
         getattr(record, _RECORD_SERIES_OF.get(field.name, field.name)).append(getattr(snap, field.name))
     sink.sample(record)
+
+
+def _sample3(record: RunRecord, solver: StepSolver3, t: float, dt: float) -> None:
+    """A 3-D sample: the 2-D series with the same meaning (x, y, u, v; ω and the torque about z; θ NaN, a 3-D
+    orientation has no single angle) and the 3-D ones (z, w, the vectors' components, the gap to the bottom)."""
+    B, R = solver.bodies, solver.rigid
+    record.time.append(t)
+    for names, values in ((("body_x", "body_y", "body_z"), B.ref), (("body_u", "body_v", "body_w"), B.velocity),
+                          (("body_omega_x", "body_omega_y", "body_omega_z"), B.omega),
+                          (("body_fx", "body_fy", "body_fz"), R.body_force),
+                          (("body_torque_x", "body_torque_y", "body_torque_z"), R.body_torque)):
+        for axis, name in enumerate(names):
+            getattr(record, name).append(values[:, axis].copy())
+    record.body_omega.append(B.omega[:, 2].copy())
+    record.body_torque.append(R.body_torque[:, 2].copy())
+    record.body_theta.append(np.full(B.count, np.nan))
+    record.body_bottom_gap.append(B.ref[:, 2] - B.radius)
+    record.dt.append(dt)
+    record.pressure_iterations.append(int(solver.projection.iterations))
+    record.pressure_residual.append(float(solver.projection.residual))
+    record.viscous_iterations.append(int(solver.viscous.iterations))
+    record.kinetic_energy.append(solver.kinetic_energy())
 
 
 class _CheckpointUnwritable(Exception):
@@ -129,7 +195,7 @@ def run_simulation(
     checkpoint_path=None,
     checkpoint_every_s: float | None = None,
     resume_from=None,
-    setup: Setup | None = None,
+    setup: Setup | Setup3 | None = None,
     sink: FrameSink | None = None,
     final_checkpoint: bool = False,
 ) -> RunRecord:
@@ -151,7 +217,7 @@ def run_simulation(
     sample or frame time, else the state at the last sample or frame time before the end, written when the
     steps start to aim at the end between two samples. The record says when: ``final_checkpoint_time``.
     """
-    loop = _RunLoop(config, setup if setup is not None else build(config),
+    loop = _RunLoop(config, setup if setup is not None else build_setup(config),
                     sink=_Guarded(sink if sink is not None else KeepFrames()), progress=progress,
                     progress_interval_s=progress_interval_s, should_stop=should_stop, checkpoint_path=checkpoint_path,
                     checkpoint_every_s=checkpoint_every_s, final_checkpoint=final_checkpoint)
@@ -168,11 +234,11 @@ class _RunLoop:
     final checkpoint's bookkeeping) and the steps of ``run_simulation``: start or resume, step to the end,
     finish the record."""
 
-    def __init__(self, config: CaseConfig, setup: Setup, *, sink, progress, progress_interval_s, should_stop,
+    def __init__(self, config: CaseConfig, setup: Setup | Setup3, *, sink, progress, progress_interval_s, should_stop,
                  checkpoint_path, checkpoint_every_s, final_checkpoint):
         self.config = config
         self.setup = setup
-        self.solver = StepSolver(config, setup)
+        self.solver = make_solver(config, setup)
         self.sink = sink
         self.progress = progress
         self.progress_interval_s = progress_interval_s
@@ -187,11 +253,14 @@ class _RunLoop:
     def start(self) -> None:
         """A run from t = 0: the record, the first sample and frame."""
         solver, P, tcfg = self.solver, self.solver.particles, self.config.time
-        record = RunRecord(body_names=list(self.setup.bodies.names), particle_phase=P.phase.copy(),
+        record = RunRecord(body_names=list(solver.bodies.names), particle_phase=P.phase.copy(),
                            particle_body=P.body.copy())
         record.attrs.update(self.config.dimensionless_groups())
-        if self.setup.bodies.count:
+        if solver.bodies.count:
             record.attrs["body_volume_ratio"] = [float(r) for r in solver.fields.body_volume_ratio]
+        if isinstance(self.setup, Setup3):
+            # the box the lattice built, each side rounded to whole sites (cases/space3d.py)
+            record.attrs.update(dimension=3, fluid_box=[float(v) for v in self.setup.fluid_box])
         self.record = record
         self.t, self.step, self.dt = 0.0, 0, 0.0
         self.sink.start(record)
@@ -410,4 +479,4 @@ def particle_steps_per_second(record: RunRecord) -> float:
     return record.particles * record.steps / run_time if run_time > 0 else float("nan")
 
 
-__all__ = ["run_simulation", "describe_setup", "particle_steps_per_second"]
+__all__ = ["run_simulation", "build_setup", "make_solver", "describe_setup", "particle_steps_per_second"]

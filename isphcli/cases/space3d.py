@@ -2,8 +2,8 @@
 ``studies/comparisons/ten_cate.py``, docs/space3d_reference.md) in units of the sphere's diameter (issue #37,
 item 3, groundwork; docs/space3d.md, The ten Cate set-up).
 
-The 3-D time step (``step/space3d``) runs it, from Python: there is no 3-D config or case builder that calls
-``sphere_in_box`` yet. ``closed_box`` is the same box without a body.
+The 3-D time step (``step/space3d``) runs it; ``setup_from_config`` builds it from a 3-D case config
+(``domain.depth`` set: docs/cases.md, ten Cate). ``closed_box`` is the same box without a body.
 
 What it builds, as ``cases/builders.py::build`` builds the 2-D ``Setup``:
 
@@ -90,17 +90,19 @@ class Setup3:
 
 
 def sphere_in_box(resolution: float, box_size=TEN_CATE_BOX, centre_height: float = TEN_CATE_CENTRE_HEIGHT,
-                  h_ratio: float = 1.0, layers: int | None = None, diameter: float = 1.0) -> Setup3:
+                  h_ratio: float = 1.0, layers: int | None = None, diameter: float = 1.0,
+                  across=(0.5, 0.5)) -> Setup3:
     """The set-up of a sphere of ``diameter`` in a closed box of ``box_size`` at d/Δx = ``resolution``: its
-    centre in the middle of the fluid box across and ``centre_height`` above its bottom (module docstring).
-    ``layers`` of wall particles, default ⌈3h/Δx⌉ with h = ``h_ratio`` Δx (the 2-D ``numerics.layers``)."""
+    centre at the fractions ``across`` of the fluid box's width and depth (default its middle) and
+    ``centre_height`` above its bottom (module docstring). ``layers`` of wall particles, default ⌈3h/Δx⌉ with
+    h = ``h_ratio`` Δx (the 2-D ``numerics.layers``)."""
     dx = diameter / float(resolution)
     h = h_ratio * dx
     if layers is None:
         layers = int(math.ceil(QUINTIC_SUPPORT * h_ratio - 1e-9))
     counts = tuple(max(1, int(round(length / dx))) for length in box_size)
     fluid_box = tuple(c * dx for c in counts)
-    centre = np.array([0.5 * fluid_box[0], 0.5 * fluid_box[1], float(centre_height)])
+    centre = np.array([across[0] * fluid_box[0], across[1] * fluid_box[1], float(centre_height)])
     radius = 0.5 * diameter
     if np.any(centre - radius < 0.0) or np.any(centre + radius > np.asarray(fluid_box)):
         raise ValueError(f"the sphere at {centre.tolist()} (d = {diameter}) does not fit in the box {fluid_box}")
@@ -157,3 +159,19 @@ def closed_box(resolution: float, box_size, h_ratio: float = 1.0, layers: int | 
         diameter=float(diameter), box=lattice.box, dx=dx, h=h, layers=int(layers), counts=counts,
         box_size=tuple(float(b) for b in box_size), fluid_box=fluid_box,
         walls=tuple((a, p) for a in range(3) for p in (0.0, fluid_box[a])))
+
+
+def setup_from_config(config) -> Setup3:
+    """The set-up of a 3-D case config (``CaseConfig.dimension == 3``): its box width × depth × height, and its
+    sphere, if any, at d/Δx = ``numerics.resolution``. The sphere's centre keeps its place across the box as
+    fractions of the width and depth, which the lattice's rounding of each side to whole sites would otherwise
+    move off the middle, and its height above the bottom, the quantity the benchmark's gap measures."""
+    dom, n = config.domain, config.numerics
+    box = (dom.width, dom.depth, dom.height)
+    if not config.bodies:
+        return closed_box(n.resolution, box, h_ratio=n.h_ratio, layers=n.wall_layers)
+    body = config.bodies[0]
+    # Δx = 1/resolution in the config's length unit (docs/method.md, Scaling), whatever the sphere's diameter
+    x, y, z = body.center
+    return sphere_in_box(n.resolution * body.diameter, box, centre_height=z, h_ratio=n.h_ratio,
+                         layers=n.wall_layers, diameter=body.diameter, across=(x / dom.width, y / dom.depth))

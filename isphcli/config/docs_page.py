@@ -31,6 +31,8 @@ def _type_text(annotation) -> str:
         text = "number"
     elif annotation is str:
         text = "text"
+    elif origin is tuple and Ellipsis in typing.get_args(annotation):
+        text = "[number, number] (2-D) or [number, number, number] (3-D)"
     elif origin is tuple:
         text = "[" + ", ".join(_type_text(a) for a in typing.get_args(annotation)) + "]"
     elif origin is list:

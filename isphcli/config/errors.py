@@ -140,8 +140,13 @@ def error_from_pydantic(err: dict, *, file, root: type[BaseModel], doc, overridd
     elif kind in ("bool_parsing", "bool_type"):
         message, hint = f"{value} is not a boolean{source}", "expected true or false"
     elif kind in ("tuple_type", "too_short", "too_long") and typing.get_origin(strip_optional(annotation)) is tuple:
-        n = len(typing.get_args(strip_optional(annotation)))
-        message, hint = f"{value} is not a pair of numbers{source}", f"expected a list of {n} numbers, e.g. [1.0, 2.0]"
+        args = typing.get_args(strip_optional(annotation))
+        if Ellipsis in args:  # a point or vector of the case's dimension
+            message, hint = (f"{value} is not a list of numbers{source}",
+                             "expected 2 numbers in 2-D, e.g. [1.0, 2.0], or 3 in 3-D (domain.depth set)")
+        else:
+            message, hint = (f"{value} is not a pair of numbers{source}",
+                             f"expected a list of {len(args)} numbers, e.g. [1.0, 2.0]")
     elif kind == "too_short" and "min_length" in ctx:
         message = f"needs at least {ctx['min_length']} entr{'y' if ctx['min_length'] == 1 else 'ies'}{source}"
     elif kind in ("model_type", "model_attributes_type", "dict_type"):

@@ -13,7 +13,7 @@ import math
 from enum import Enum
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from ..sph.kernels import QUINTIC_SUPPORT
 from .clearance import body_problems
@@ -38,6 +38,7 @@ class CaseName(str, Enum):
     couette = "couette"
     taylor_green = "taylor_green"
     hydrostatic = "hydrostatic"
+    tencate = "tencate"
 
 
 class Scheme(str, Enum):
@@ -141,6 +142,11 @@ BENCHMARK_INITIAL_FLOW = {name.value: InitialFlowKind.rest for name in CaseName}
 class BodyShape(str, Enum):
     disc = "disc"
     ellipse = "ellipse"
+    sphere = "sphere"
+
+
+SHAPES_2D = (BodyShape.disc, BodyShape.ellipse)
+SHAPES_3D = (BodyShape.sphere,)
 
 
 class ContactModel(str, Enum):
@@ -161,14 +167,24 @@ class BodyMotion(str, Enum):
 
 
 Vec2 = tuple[float, float]
+# a point or vector of the case's dimension: (x, y) in 2-D, (x, y, z) where domain.depth is set (3-D)
+VecN = tuple[float, ...]
+
+
+def _two_or_three(value, key: str):
+    if len(value) not in (2, 3):
+        raise ValueError(f"{key}: {list(value)} has {len(value)} components; allowed: 2, (x, y) in 2-D, or 3, "
+                         f"(x, y, z) in 3-D (domain.depth set)")
+    return value
 
 
 class Physics(_Strict):
     reynolds: float = _field(1.0, "Reynolds number Re = ρ_f U L / μ_f", gt=0)
     density_ratio: float = _field(1.0, "solid to fluid density ratio λ_ρ = ρ_s/ρ_f", gt=0)
-    gravity: Vec2 = _field(
+    gravity: VecN = _field(
         (0.0, 0.0),
-        "body-force acceleration vector (gravity, or the driving force per unit mass of a channel flow)",
+        "body-force acceleration vector (gravity, or the driving force per unit mass of a channel flow): (x, y) "
+        "in 2-D, (x, y, z) in 3-D",
         "U²/L",
     )
     gravity_form: GravityForm = _field(
@@ -178,14 +194,30 @@ class Physics(_Strict):
         "in the reported pressure",
     )
     wall_velocity_bottom: float = _field(0.0, "x-velocity of the bottom wall (y = 0)", "U")
+
+    @field_validator("gravity")
+    @classmethod
+    def _gravity_has_two_or_three_components(cls, value):
+        return _two_or_three(value, "physics.gravity")
+
     wall_velocity_top: float = _field(0.0, "x-velocity of the top wall (y = height)", "U")
 
 
 class Domain(_Strict):
     width: float = _field(1.0, "extent of the fluid region along x (walls lie outside it)", "L", gt=0)
-    height: float = _field(1.0, "extent of the fluid region along y (walls lie outside it)", "L", gt=0)
+    height: float = _field(
+        1.0, "extent of the fluid region along y in 2-D, along z (the vertical) in 3-D (walls lie outside it)", "L",
+        gt=0)
+    depth: float | None = _field(
+        None, "extent of the fluid region along y in 3-D; set, it makes the case 3-D (a closed box, x across its "
+        "width, y its depth, z its height; docs/cases.md, ten Cate); unset: 2-D", "L", gt=0,
+    )
     periodic_x: bool = _field(False, "periodic along x (no side walls)")
     periodic_y: bool = _field(False, "periodic along y (no bottom and top walls)")
+
+    @property
+    def dimension(self) -> int:
+        return 2 if self.depth is None else 3
 
 
 class InitialFlow(_Strict):
@@ -205,10 +237,11 @@ class InitialFlow(_Strict):
 
 class Body(_Strict):
     name: str = _field("disc", "body name used in the run file's `body` coordinate", min_length=1)
-    shape: BodyShape = _field(BodyShape.disc, "body shape")
-    diameter: float = _field(1.0, "disc diameter, or the ellipse's major axis", "L", gt=0)
+    shape: BodyShape = _field(BodyShape.disc, "body shape: 'disc' or 'ellipse' in 2-D, 'sphere' in 3-D")
+    diameter: float = _field(1.0, "disc or sphere diameter, or the ellipse's major axis", "L", gt=0)
     aspect_ratio: float = _field(1.0, "major to minor axis ratio (ellipse only; 1 for a disc)", ge=1)
-    center: Vec2 = _field((0.5, 0.5), "initial centre", "L")
+    center: VecN = _field(
+        (0.5, 0.5), "initial centre: (x, y) in 2-D; (x, y, z) in 3-D, z its height above the bottom wall", "L")
     angle: float = _field(0.0, "initial angle of the major axis, counter-clockwise from +x", "degree")
     velocity: Vec2 = _field((0.0, 0.0), "initial translational velocity", "U")
     angular_velocity: float = _field(0.0, "initial angular velocity, counter-clockwise positive", "U/L")
@@ -217,6 +250,11 @@ class Body(_Strict):
         "angular velocity; 'rotating' keeps its initial translational velocity and turns freely under the fluid's "
         "torque (Eq. 10 about its centre)"
     )
+
+    @field_validator("center")
+    @classmethod
+    def _center_has_two_or_three_components(cls, value):
+        return _two_or_three(value, "bodies.center")
 
     @property
     def semi_axes(self) -> tuple[float, float]:
@@ -495,6 +533,111 @@ class Output(_Strict):
     compression: bool = _field(True, "zlib compression of the run file's variables")
 
 
+def missing_in_3d(numerics: "Numerics") -> list[str]:
+    """The numerics options the 3-D step does not have, each named with what it has instead (the step's own
+    ``StepSettings3.build`` refuses the same list, and a 3-D config is refused with it when read)."""
+    refused = []
+    if numerics.viscous_form is not ViscousForm.laplacian:
+        refused.append(f"numerics.viscous_form '{numerics.viscous_form.value}' (3-D has 'laplacian' only)")
+    if numerics.pressure_projection is not PressureProjection.total:
+        refused.append(f"numerics.pressure_projection '{numerics.pressure_projection.value}' (3-D has 'total')")
+    if numerics.divergence_relaxation:
+        refused.append("numerics.divergence_relaxation (3-D removes the whole divergence in each step; allowed: "
+                       "null)")
+    if (numerics.viscous is ViscousIntegration.implicit
+            and numerics.viscous_preconditioner is ViscousPreconditioner.stiff_block):
+        refused.append("numerics.viscous_preconditioner 'stiff_block' (it solves the 2-D pair of components; "
+                       "3-D has 'diagonal' and 'amg')")
+    if numerics.body_fill is not BodyFill.auto:
+        refused.append(f"numerics.body_fill '{numerics.body_fill.value}' (a 2-D fill; a sphere is filled by its "
+                       "shells: 'auto')")
+    return refused
+
+
+def _vector(values) -> str:
+    return "[" + ", ".join(f"{float(v):g}" for v in values) + "]"
+
+
+def dimension_problem(config: "CaseConfig") -> str | None:
+    """The first key that does not belong to the case's dimension (2-D unless ``domain.depth`` is set), or an
+    option the 3-D case does not have, as a message naming the key and the allowed values; None if none."""
+    ph, dom = config.physics, config.domain
+    if dom.depth is None:
+        if len(ph.gravity) == 3:
+            return (f"physics.gravity: {_vector(ph.gravity)} has three components (x, y, z), which need "
+                    "domain.depth (a 3-D case); allowed in 2-D: two components (x, y)")
+        for k, body in enumerate(config.bodies):
+            if body.shape in SHAPES_3D:
+                return (f"bodies.{k}.shape: '{body.shape.value}' needs domain.depth (a 3-D case); allowed in 2-D: "
+                        + ", ".join(s.value for s in SHAPES_2D))
+            if len(body.center) == 3:
+                return (f"bodies.{k}.center: {_vector(body.center)} has three components, which need domain.depth "
+                        "(a 3-D case); allowed in 2-D: (x, y)")
+        return None
+    if len(ph.gravity) != 3:
+        return (f"physics.gravity: {_vector(ph.gravity)}: a 3-D case (domain.depth set) takes three components "
+                "(x, y, z), z the vertical")
+    for key, value in (("domain.periodic_x", dom.periodic_x), ("domain.periodic_y", dom.periodic_y)):
+        if value:
+            return f"{key}: the 3-D case is a closed box (walls on all six sides); allowed: false"
+    for key, value in (("physics.wall_velocity_bottom", ph.wall_velocity_bottom),
+                       ("physics.wall_velocity_top", ph.wall_velocity_top)):
+        if value != 0.0:
+            return f"{key}: {value:g}: the 3-D case has no moving walls; allowed: 0"
+    if config.initial_flow.kind is not InitialFlowKind.rest:
+        return f"initial_flow.kind: '{config.initial_flow.kind.value}': the 3-D case starts at rest; allowed: rest"
+    if config.contact.model is not ContactModel.none:
+        return (f"contact.model: '{config.contact.model.value}': the 3-D step has no near-contact model; "
+                "allowed: none")
+    if config.contact.no_overlap:
+        return "contact.no_overlap: true: the 3-D step has no no-overlap constraint; allowed: false"
+    if len(config.bodies) > 1:
+        return f"bodies: {len(config.bodies)} bodies: the 3-D case takes one sphere or none"
+    for k, body in enumerate(config.bodies):
+        if body.shape not in SHAPES_3D:
+            return (f"bodies.{k}.shape: '{body.shape.value}' is a 2-D shape; allowed in 3-D: "
+                    + ", ".join(s.value for s in SHAPES_3D))
+        if len(body.center) != 3:
+            return (f"bodies.{k}.center: {_vector(body.center)}: a 3-D case takes three components (x, y, z), z the "
+                    "height above the bottom wall")
+        for key, value, allowed in (("motion", body.motion is not BodyMotion.free, "free"),
+                                    ("velocity", any(v != 0.0 for v in body.velocity), "[0, 0]"),
+                                    ("angular_velocity", body.angular_velocity != 0.0, "0"),
+                                    ("angle", body.angle != 0.0, "0")):
+            if value:
+                return (f"bodies.{k}.{key}: the 3-D case releases a free sphere at rest; allowed: {allowed}")
+    if config.output.particle_frames:
+        return "output.particle_frames: true: the 3-D case writes no particle frames yet; allowed: false"
+    if config.time.frame_interval is not None:
+        return "time.frame_interval: the 3-D case writes no particle frames yet; allowed: null"
+    missing = missing_in_3d(config.numerics)
+    if missing:
+        return "the 3-D step does not have: " + "; ".join(missing)
+    return None
+
+
+def sphere_problem(config: "CaseConfig") -> str | None:
+    """A 3-D case's sphere against the walls of the box (width × depth × height) and its resolution, as
+    ``clearance.body_problems`` checks a 2-D body: clear of every wall by one particle spacing and at least
+    ``MIN_PARTICLES_ACROSS`` particles across."""
+    from .clearance import MIN_PARTICLES_ACROSS
+
+    dom, dx = config.domain, config.numerics.dx
+    box = (dom.width, dom.depth, dom.height)
+    for k, body in enumerate(config.bodies):
+        r = 0.5 * body.diameter
+        for axis, key, c, length in zip("xyz", ("domain.width", "domain.depth", "domain.height"), body.center, box):
+            if c - r < dx - 1e-12 * length or length - c - r < dx - 1e-12 * length:
+                return (f"bodies.{k} ({body.name}): centre {axis} = {c:g} puts the sphere (d = {body.diameter:g}) "
+                        f"closer than one particle spacing, Δx = {dx:.4g}, to a wall of {key} = {length:g}; "
+                        f"allowed: {axis} from {r + dx:.4g} to {length - r - dx:.4g}")
+        if body.diameter / dx < MIN_PARTICLES_ACROSS - 1e-9:
+            return (f"bodies.{k} ({body.name}): {body.diameter / dx:.3g} particles across its diameter; at least "
+                    f"{MIN_PARTICLES_ACROSS} are needed: numerics.resolution ≥ "
+                    f"{MIN_PARTICLES_ACROSS / body.diameter:.4g}")
+    return None
+
+
 class CaseConfig(_Strict):
     case: str | None = _field(
         None, "a label of the case, shown in the run's start line, `isph info` and the figures' titles, and "
@@ -515,6 +658,18 @@ class CaseConfig(_Strict):
     def label(self) -> str:
         """The case's label and title for headings ("sdr — a disc in shear"); empty when neither is given."""
         return " — ".join(part for part in (self.case, self.title) if part)
+
+    @property
+    def dimension(self) -> int:
+        """2, or 3 where ``domain.depth`` is set."""
+        return self.domain.dimension
+
+    @model_validator(mode="after")
+    def _dimension_is_consistent(self):
+        problem = dimension_problem(self)
+        if problem:
+            raise ValueError(problem)
+        return self
 
     @model_validator(mode="after")
     def _benchmark_flow_is_named(self):
@@ -552,6 +707,12 @@ class CaseConfig(_Strict):
     def _geometry_is_consistent(self):
         n = self.numerics
         dx = n.dx
+        if self.dimension == 3:
+            # the 3-D lattice rounds each side to whole sites (cases/space3d.py), so no side must be a whole number
+            problem = sphere_problem(self)
+            if problem:
+                raise ValueError(problem)
+            return self
         for axis, length in (("width", self.domain.width), ("height", self.domain.height)):
             cells = length / dx
             if abs(cells - round(cells)) > 1e-6:

@@ -34,7 +34,7 @@ def _is_number_annotation(annotation) -> bool:
     if annotation in (float, int):
         return True
     if typing.get_origin(annotation) is tuple:
-        return all(strip_optional(a) in (float, int) for a in typing.get_args(annotation))
+        return all(strip_optional(a) in (float, int) or a is Ellipsis for a in typing.get_args(annotation))
     return False
 
 

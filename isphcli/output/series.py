@@ -41,6 +41,22 @@ SERIES: dict[str, Series] = {
                        False),
     "body_wall_gap": Series(True, F8, "L", "smallest surface gap to a wall since the previous sample (NaN: no walls)",
                             False),
+    # 3-D (domain.depth set): x, y, z across the width, the depth and the height; body_omega and body_torque hold
+    # the z components there (their 2-D meaning: counter-clockwise in the x-y plane), body_theta is NaN
+    "body_z": Series(True, F8, "L", "z of the centre of mass (3-D: the height above the bottom wall)", False),
+    "body_w": Series(True, F8, "U", "z-velocity of the centre of mass (3-D)", False),
+    "body_omega_x": Series(True, F8, "U/L", "angular velocity, x component (3-D)", False),
+    "body_omega_y": Series(True, F8, "U/L", "angular velocity, y component (3-D)", False),
+    "body_omega_z": Series(True, F8, "U/L", "angular velocity, z component (3-D)", False),
+    "body_fz": Series(True, F8, "rho_f U^2 L", "z-force on the body (hydrodynamic and body force; 3-D)", False),
+    "body_torque_x": Series(True, F8, "rho_f U^2 L^2", "torque on the body about its centre, x component (3-D)",
+                            False),
+    "body_torque_y": Series(True, F8, "rho_f U^2 L^2", "torque on the body about its centre, y component (3-D)",
+                            False),
+    "body_torque_z": Series(True, F8, "rho_f U^2 L^2", "torque on the body about its centre, z component (3-D)",
+                            False),
+    "body_bottom_gap": Series(True, F8, "L", "gap between the sphere's surface and the bottom wall z = 0 at the "
+                              "sample (3-D)", False),
     "dt": Series(False, F8, "L/U", "time step in use at the sample", True),
     "pressure_iterations": Series(False, I4, "1", "iterations of the pressure solve at the sample's step", True),
     "pressure_residual": Series(False, F8, "1", "relative residual of the pressure solve at the sample's step", True),

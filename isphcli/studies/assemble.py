@@ -120,6 +120,8 @@ def build_study_dataset(runs: list[tuple[str, "object"]], *, varied_keys: list[s
 
     data_vars = {}
     for name in BODY_SERIES:
+        if not any(name in ds for _, ds in runs):  # a series of the other dimension (body_z in 2-D)
+            continue
         arr = np.full((n_case, n_time, n_body), np.nan)
         for c, (_, ds) in enumerate(runs):
             if name not in ds or ds.sizes.get("time", 0) == 0:

@@ -171,7 +171,8 @@ XIA2009_SED_EVENTS = {
 # studies/comparisons/
 REFERENCES = {"table1": TABLE1, "sdr": "studies/comparisons/shear.py", "sdm": FHJ1994_MIGRATION,
               "ddd": "studies/comparisons/ddd.py", "sed": "studies/comparisons/sed.py",
-              "dkt_uhlmann": UHLMANN2005_DKT, "creeping_settling": "studies/comparisons/settling.py"}
+              "dkt_uhlmann": UHLMANN2005_DKT, "creeping_settling": "studies/comparisons/settling.py",
+              "ten_cate": "studies/comparisons/ten_cate.py"}
 
 
 def table1_row(scheme: str, viscosity_ratio: float) -> Table1Row | None:

@@ -58,6 +58,7 @@ from ..output.series import BODY_SERIES, TIME_SERIES
 from .comparisons import COLUMNS as BENCHMARK_COLUMNS
 from .comparisons import FIGURES as BENCHMARK_FIGURES
 from .comparisons.sdd import table1_columns, table1_reference
+from .comparisons.settling3d import is_3d, settling_columns, settling_figures, settling_table, ten_cate_fluid
 from . import uq
 from .figures import body_lines, finish
 
@@ -267,6 +268,9 @@ def read_inputs(paths: list[str | os.PathLike], warn, *, sample_time: float | No
         c.params = {k: dotted_value(c.config, k) for k in varied}
     st = sample_time if sample_time is not None else meta.get("sample_time")
     ref = reference if reference is not None else meta.get("reference")
+    if ref is None and any(ten_cate_fluid(c.config) for c in cases):
+        # the one benchmark of the 3-D case: a ten Cate run is compared without being asked (docs/cases.md)
+        ref = "ten_cate"
     sample = None
     if meta.get("sample"):
         try:
@@ -361,6 +365,8 @@ def build_table(data: ReportInput) -> tuple[list[str], list[dict]]:
             extra = BENCHMARK_COLUMNS.get(data.reference)
             if extra is not None and c.time.size:
                 row.update(extra(c, b, t_s))
+            if is_3d(c.config):
+                row.update(settling_columns(c, b, t_s))
             rows.append(row)
     _convergence_columns(data, rows, names)
     columns = list(dict.fromkeys(k for r in rows for k in r))
@@ -588,10 +594,11 @@ def _parameter_figures(data: ReportInput, rows: list[dict], plt) -> list:
     return figures
 
 
-def _series_figures(data: ReportInput, plt) -> list:
-    """The x–y path of every body, its force and torque, and the solver's diagnostics against time."""
+def _series_figures(data: ReportInput, plt, flat: ReportInput | None = None) -> list:
+    """The x–y path of every body (of ``flat``'s cases, the 2-D ones), its force and torque, and the solver's
+    diagnostics against time."""
     figures = []
-    path = _path_figure(data, plt)
+    path = _path_figure(flat if flat is not None else data, plt)
     if path is not None:
         figures.append((path, "path.png"))
     cmap = plt.get_cmap("tab10")
@@ -630,10 +637,13 @@ def write_figures(data: ReportInput, out_dir: Path) -> list[Path]:
     out_dir.mkdir(parents=True, exist_ok=True)
     table1 = data.reference == "table1"
     written = []
+    # a 3-D case's y is across the box and its height is z: its trajectory has a figure of its own (settling.png)
+    flat = ReportInput([c for c in data.cases if not is_3d(c.config)], data.varied_keys, data.sample_time,
+                       data.reference, data.sample, data.quantities)
     for label, name, ylabel in _FIGURES:
-        if label in ("x_c", "omega", "theta") and not _moves(data, name):
+        if label in ("x_c", "omega", "theta") and not _moves(flat, name):
             continue
-        lines = [line for line in body_lines(data.cases, plt) if line[0].series.get(name) is not None
+        lines = [line for line in body_lines(flat.cases, plt) if line[0].series.get(name) is not None
                  and applies(label, body_motion(line[0], line[0].bodies[line[1]]))]
         if not lines:
             continue  # no case recorded this quantity for a body it applies to: no empty figure
@@ -664,9 +674,10 @@ def write_figures(data: ReportInput, out_dir: Path) -> list[Path]:
     if data.sample is not None:
         _, rows = build_table(data)
         written += uq.write_figures(rows, data.sample, data.varied_keys, out_dir, sample_time=data.sample_time)
-    figures = _series_figures(data, plt)
+    figures = _series_figures(data, plt, flat)
     _, rows = build_table(data)
     figures += _parameter_figures(data, rows, plt)
+    figures += settling_figures(data, rows, plt)
     extra = BENCHMARK_FIGURES.get(data.reference)
     if extra is not None:
         figures += extra(data, rows, plt)
@@ -727,5 +738,26 @@ def text_table(columns: list[str], rows: list[dict], width: int | None = None,
     return "\n\n".join(out)
 
 
-__all__ = ["read_inputs", "build_table", "write_csv", "write_figures", "uq_tables", "uq_csv_paths", "observed_order",
+def settling_text(data: ReportInput, rows_shown: int = 25) -> str | None:
+    """The settling-speed series of the 3-D cases, at most ``rows_shown`` samples of each body spread over the run,
+    for the terminal; None without a 3-D case."""
+    columns, rows = settling_table(data.cases)
+    if not rows:
+        return None
+    shown = []
+    for key in dict.fromkeys((r["case"], r["body"]) for r in rows):
+        mine = [r for r in rows if (r["case"], r["body"]) == key]
+        picks = sorted(set(np.linspace(0, len(mine) - 1, min(rows_shown, len(mine))).round().astype(int)))
+        shown += [mine[k] for k in picks]
+    wanted = [c for c in columns if any(isinstance(r.get(c), str) or
+                                        (isinstance(r.get(c), float) and math.isfinite(r[c])) for r in shown)]
+    return text_table(wanted, shown)
+
+
+def settling_csv_path(csv_path: Path) -> Path:
+    """Where the 3-D cases' settling series go beside the table ``csv_path``: ``<stem>_settling.csv``."""
+    return csv_path.with_name(f"{csv_path.stem}_settling.csv")
+
+
+__all__ = ["settling_text", "settling_csv_path", "settling_table", "read_inputs", "build_table", "write_csv", "write_figures", "uq_tables", "uq_csv_paths", "observed_order",
            "crossing_time", "value_at", "ReportError", "table_csv", "text_table", "quantity_columns", "QUANTITIES"]

@@ -1,5 +1,5 @@
-"""The settings of a 3-D step (``StepSettings3``), resolved once: the physics given directly (there is no 3-D
-config yet) and the numerics as the config's own ``config.models.Numerics``, so that the option names, their
+"""The settings of a 3-D step (``StepSettings3``), resolved once: the physics given directly (``simulation.py``
+passes a 3-D config's) and the numerics as the config's own ``config.models.Numerics``, so that the option names, their
 defaults and the solver factory are the 2-D ones. ``StepSettings3.build`` refuses the numerics options the 3-D
 step does not have yet, naming them (docs/space3d.md, The 3-D time step)."""
 
@@ -10,8 +10,7 @@ from dataclasses import dataclass
 
 from ...cases.space3d import Setup3
 from ...config.models import (BodyForceLimit, BodyMass, FluidMass, LaplacianNormalisation, Numerics,
-                              OperatorPositions, PressureProjection, ProjectionWeights, Scheme, ViscousForm,
-                              ViscousIntegration, ViscousPreconditioner)
+                              OperatorPositions, ProjectionWeights, Scheme, ViscousIntegration, missing_in_3d)
 from ...sph import properties
 from ...sph.space3d.kernels import QUINTIC_SUPPORT
 from ...sph.space3d.operators import eta_squared
@@ -28,17 +27,7 @@ def default_numerics(**overrides) -> Numerics:
 
 
 def _refuse_unsupported(numerics: Numerics) -> None:
-    refused = []
-    if numerics.viscous_form is not ViscousForm.laplacian:
-        refused.append(f"numerics.viscous_form '{numerics.viscous_form.value}' (3-D has 'laplacian' only)")
-    if numerics.pressure_projection is not PressureProjection.total:
-        refused.append(f"numerics.pressure_projection '{numerics.pressure_projection.value}' (3-D has 'total')")
-    if numerics.divergence_relaxation:
-        refused.append("numerics.divergence_relaxation (3-D removes the whole divergence in each step)")
-    if (numerics.viscous is ViscousIntegration.implicit
-            and numerics.viscous_preconditioner is ViscousPreconditioner.stiff_block):
-        refused.append("numerics.viscous_preconditioner 'stiff_block' (it solves the 2-D pair of components; "
-                       "3-D has 'diagonal' and 'amg')")
+    refused = missing_in_3d(numerics)
     if refused:
         raise ValueError("the 3-D step does not have: " + "; ".join(refused))
 
