@@ -759,5 +759,6 @@ def settling_csv_path(csv_path: Path) -> Path:
     return csv_path.with_name(f"{csv_path.stem}_settling.csv")
 
 
-__all__ = ["settling_text", "settling_csv_path", "settling_table", "read_inputs", "build_table", "write_csv", "write_figures", "uq_tables", "uq_csv_paths", "observed_order",
-           "crossing_time", "value_at", "ReportError", "table_csv", "text_table", "quantity_columns", "QUANTITIES"]
+__all__ = ["settling_text", "settling_csv_path", "settling_table", "read_inputs", "build_table", "write_csv",
+           "write_figures", "uq_tables", "uq_csv_paths", "observed_order", "crossing_time", "value_at", "ReportError",
+           "table_csv", "text_table", "quantity_columns", "QUANTITIES"]

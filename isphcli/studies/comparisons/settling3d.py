@@ -68,11 +68,12 @@ def ten_cate_fluid(config: dict, b: int = 0) -> str | None:
 
 
 def _curve_at(curve, t_s: np.ndarray) -> np.ndarray:
-    """A (t, value) curve at the times ``t_s``, NaN outside its span (no extrapolation)."""
+    """A (t, value) curve at the times ``t_s``, NaN outside its span (no extrapolation; 1e-9 s of slack for the
+    round-off of a run's times converted to seconds)."""
     times = np.array([p[0] for p in curve])
     values = np.array([p[1] for p in curve])
     out = np.interp(t_s, times, values)
-    out[(t_s < times[0]) | (t_s > times[-1])] = np.nan
+    out[(t_s < times[0] - 1e-9) | (t_s > times[-1] + 1e-9)] = np.nan
     return out
 
 
