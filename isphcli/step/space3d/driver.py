@@ -1,6 +1,6 @@
 """A small driver of the 3-D step: a sphere's time series (its centre's height z, its vertical velocity w and
-its angular velocity vector ω, and the hydrodynamic force on it) from t = 0 to an end time. There is no 3-D
-config, output or command line yet (docs/space3d.md, The 3-D time step)."""
+its angular velocity vector ω, and the hydrodynamic force on it) from t = 0 to an end time, for tests and benchmarks
+from Python; a config runs the step through ``simulation.run_simulation`` (docs/cases.md, ten Cate)."""
 
 from __future__ import annotations
 
