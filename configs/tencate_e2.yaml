@@ -2,8 +2,9 @@
 # d = 15 mm, rho_s = 1120 kg/m3, released at rest with its centre 127.5 mm above the bottom of a closed
 # 100 x 100 x 160 mm box, in a fluid of rho_f = 965 kg/m3 and mu_f = 0.212 Pa s, g = 9.81 m/s2.
 # Scaled with L = d and U = sqrt(g d) = 0.38360 m/s (docs/cases.md, ten Cate): Re = rho_f U d / mu_f,
-# density ratio rho_s / rho_f, gravity 1 along -z, the time unit sqrt(d/g) = 0.039103 s; t = 67 is
-# 2.62 s, past the measured sphere's arrival at the bottom. The 3-D step has no contact model.
+# density ratio rho_s / rho_f, gravity 1 along -z, the time unit sqrt(d/g) = 0.039103 s; t = 53 is
+# 2.07 s, when the measured gap to the bottom falls to 1 d: the 3-D step has no contact model, and a
+# sphere that reaches the wall ends the run (failed: particles leave through the wall).
 case: tencate
 title: ten Cate E2, d/dx = 8
 physics:
@@ -30,7 +31,7 @@ numerics:
   viscous_preconditioner: diagonal
   body_mass: geometric
 time:
-  end: 67
+  end: 53
   interval: 0.5
 output:
   particle_frames: false

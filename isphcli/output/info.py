@@ -59,7 +59,8 @@ def describe(path: str | os.PathLike) -> str:
         if config is not None:
             num, dom = config.numerics, config.domain
             periodic = [axis for axis, on in (("x", dom.periodic_x), ("y", dom.periodic_y)) if on]
-            add(f"  domain      {_num(dom.width)} × {_num(dom.height)}"
+            sides = (dom.width, dom.height) if config.dimension == 2 else (dom.width, dom.depth, dom.height)
+            add(f"  domain      {' × '.join(_num(v) for v in sides)}" + (" (3-D)" if config.dimension == 3 else "")
                 + (f", periodic in {' and '.join(periodic)}" if periodic else ", walls all round")
                 + f"; {resolution_label(config)}/Δx = {_num(num.resolution)}, h/Δx = {_num(num.h_ratio)}")
             add(f"  scheme      {num.scheme.value}, λ_μ = {_num(num.viscosity_ratio)}, viscous {num.viscous.value}, "
@@ -68,7 +69,7 @@ def describe(path: str | os.PathLike) -> str:
             add("  physics     " + ", ".join(
                 f"{label} = {_num(groups[key])}" for key, label in
                 (("reynolds", "Re"), ("density_ratio", "λ_ρ"), ("froude", "Fr")) if key in groups)
-                + f"; gravity ({_num(config.physics.gravity[0])}, {_num(config.physics.gravity[1])})")
+                + f"; gravity ({', '.join(_num(g) for g in config.physics.gravity)})")
             add(f"  time        end {_num(config.time.end)}, samples every {_num(config.time.interval)}"
                 + (f", frames every {_num(config.time.frame_interval)}" if config.time.frame_interval else ""))
         else:
@@ -98,14 +99,18 @@ def describe(path: str | os.PathLike) -> str:
             names = [str(b) for b in ds["body"].values]
             if times.size:
                 add(f"  bodies at t = {_num(times[-1])}:")
-                header = ("body", "x [L]", "y [L]", "u [U]", "v [U]", "ω [U/L]", "θ [rad]")
+                if "body_z" in ds:  # a 3-D run: z and w, the angular velocity's components, no angle
+                    keys = ("body_x", "body_y", "body_z", "body_u", "body_v", "body_w", "body_omega_x",
+                            "body_omega_y", "body_omega_z")
+                    header = ("body", "x [L]", "y [L]", "z [L]", "u [U]", "v [U]", "w [U]", "ω_x [U/L]", "ω_y [U/L]",
+                              "ω_z [U/L]")
+                else:
+                    keys = ("body_x", "body_y", "body_u", "body_v", "body_omega", "body_theta")
+                    header = ("body", "x [L]", "y [L]", "u [U]", "v [U]", "ω [U/L]", "θ [rad]")
                 rows = []
-                last = {k: np.asarray(ds[k].values, dtype=float).reshape(times.size, n_body)[-1]
-                        for k in ("body_x", "body_y", "body_u", "body_v", "body_omega", "body_theta")}
+                last = {k: np.asarray(ds[k].values, dtype=float).reshape(times.size, n_body)[-1] for k in keys}
                 for b, name in enumerate(names):
-                    rows.append((name,) + tuple(_num(last[k][b], 5) for k in
-                                                ("body_x", "body_y", "body_u", "body_v", "body_omega",
-                                                 "body_theta")))
+                    rows.append((name,) + tuple(_num(last[k][b], 5) for k in keys))
                 widths = [max(len(r[c]) for r in rows + [header]) for c in range(len(header))]
                 fmt = lambda r: "    " + "  ".join(  # noqa: E731
                     r[c].ljust(widths[c]) if c == 0 else r[c].rjust(widths[c]) for c in range(len(r)))

@@ -12,6 +12,7 @@ import yaml
 from isphcli.cases.space3d import setup_from_config
 from isphcli.config.loading import config_from_mapping
 from isphcli.output import checkpoint as ckpt
+from isphcli.output.info import describe
 from isphcli.output.runfile import read_run_file, write_run_file
 from isphcli.particles import SOLID
 from isphcli.simulation import describe_setup, run_simulation
@@ -59,6 +60,8 @@ def test_a_3d_run_writes_the_3d_series(tmp_path):
         assert abs(ds["body_u"].values).max() < 1e-3 * abs(w).max()  # it falls straight down the axis
         assert ds.sizes["frame"] == 0 and "particle_x" in ds  # no frames: the 3-D case refuses them
         assert np.all(ds["pressure_iterations"].values[1:] > 0)
+    text = describe(path)  # isph info
+    assert "2.5 × 2.5 × 3 (3-D)" in text and "gravity (0, 0, -1)" in text and "z [L]" in text
 
 
 def test_a_continued_3d_run_is_bitwise_the_run_straight_through(tmp_path):
