@@ -449,7 +449,8 @@ def report(
                                                 help="time at which the table is read "
                                                      "(default: the study's sample_time)"),
     reference: Optional[str] = typer.Option(None, "--reference", metavar="NAME",
-                                            help="published values to compare with: table1 (default: the study's)"),
+                                            help="published values to compare with: table1, ten_cate, ... "
+                                                 "(default: the study's; a ten Cate run's is ten_cate)"),
     quantity: Optional[List[str]] = typer.Option(
         None, "--quantity", metavar="NAME",
         help="a quantity for the table, its observed order in a resolution or CFL study, and its figures: "
