@@ -392,7 +392,8 @@ def _convergence_columns(data: ReportInput, rows: list[dict], names: dict) -> No
             spacing = (lambda r: 1.0 / float(r[col])) if label == "resolution" else (lambda r: float(r[col]))
             group.sort(key=spacing, reverse=True)
             motion = group[0].get("motion", "free")
-            wanted = data.quantities or DEFAULT_ORDERS.get(motion, ())
+            # a 3-D body's height and vertical velocity are z_c and w_c (settling_columns)
+            wanted = data.quantities or (("z_c", "w_c") if "z_c" in group[0] else DEFAULT_ORDERS.get(motion, ()))
             for q in (q for q in wanted if applies(q, motion)):
                 for i, r in enumerate(group):
                     nxt = group[i + 1][q] if i + 1 < len(group) else math.nan
