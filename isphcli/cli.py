@@ -449,7 +449,8 @@ def report(
                                                 help="time at which the table is read "
                                                      "(default: the study's sample_time)"),
     reference: Optional[str] = typer.Option(None, "--reference", metavar="NAME",
-                                            help="published values to compare with: table1 (default: the study's)"),
+                                            help="published values to compare with: table1, ten_cate, ... "
+                                                 "(default: the study's; a ten Cate run's is ten_cate)"),
     quantity: Optional[List[str]] = typer.Option(
         None, "--quantity", metavar="NAME",
         help="a quantity for the table, its observed order in a resolution or CFL study, and its figures: "
@@ -494,8 +495,14 @@ def report(
         if data.sample_time is None:
             print("isph report: no sample time given (--sample-time): each case is read at its last sample",
                   file=sys.stderr)
+        if reference is None and data.reference == "ten_cate":
+            print("isph report: compared with ten Cate et al. (2002), the 3-D case's benchmark (docs/cases.md, "
+                  "ten Cate)", file=sys.stderr)
         columns, rows = rep.build_table(data)
         print(rep.text_table(columns, rows))
+        settling = rep.settling_text(data)
+        if settling is not None:
+            print(f"\nsettling series (speed = −w, positive downwards; gap to the bottom):\n\n{settling}")
         uq = rep.uq_tables(data, rows)
         if uq is not None:
             from .studies.uq import design_note
@@ -511,6 +518,11 @@ def report(
                 Path(csv_path).parent.mkdir(parents=True, exist_ok=True)  # as --plots creates its directory
                 rep.write_csv(Path(csv_path), columns, rows)
                 print(f"isph report: {len(rows)} row(s) -> {csv_path}", file=sys.stderr)
+                series_columns, series_rows = rep.settling_table(data.cases)
+                if series_rows:
+                    target = rep.settling_csv_path(Path(csv_path))
+                    rep.write_csv(target, series_columns, series_rows)
+                    print(f"isph report: {len(series_rows)} row(s) -> {target}", file=sys.stderr)
                 if uq is not None:
                     for target, (cols, table) in zip(rep.uq_csv_paths(Path(csv_path)), ((stat_columns, stats),
                                                                                       (index_columns, index))):
