@@ -560,6 +560,9 @@ def missing_in_3d(numerics: "Numerics") -> list[str]:
             and numerics.viscous_preconditioner is ViscousPreconditioner.stiff_block):
         refused.append("numerics.viscous_preconditioner 'stiff_block' (it solves the 2-D pair of components; "
                        "3-D has 'diagonal' and 'amg')")
+    if numerics.particle_motion is not ParticleMotion.moving:
+        refused.append(f"numerics.particle_motion '{numerics.particle_motion.value}' (3-D moves its particles; "
+                       "allowed: 'moving')")
     if numerics.body_fill is not BodyFill.auto:
         refused.append(f"numerics.body_fill '{numerics.body_fill.value}' (a 2-D fill; a sphere is filled by its "
                        "shells: 'auto')")

@@ -79,6 +79,7 @@ def test_a_2d_case_is_unchanged_and_refuses_the_3d_keys():
     ("numerics.viscous_preconditioner", "stiff_block", "'diagonal' and 'amg'"),
     ("numerics.pressure_projection", "incremental", "'total'"),
     ("numerics.divergence_relaxation", 1.0, "allowed: null"),
+    ("numerics.particle_motion", "frozen", "allowed: 'moving'"),
 ])
 def test_a_3d_case_refuses_what_it_lacks_by_name(key, value, allowed):
     text = _refused(_tencate, **{key: value})
