@@ -76,7 +76,7 @@ class RunRecord:
     pressure_iterations: list[int] = field(default_factory=list)
     pressure_residual: list[float] = field(default_factory=list)
     viscous_iterations: list[int] = field(default_factory=list)
-    kinetic_energy: list[float] = field(default_factory=list)  # fluid kinetic energy Σ m |u|²/2
+    kinetic_energy: list[float] = field(default_factory=list)  # Σ m |u|²/2, fluid and bodies (not walls)
     max_divergence: list[float] = field(default_factory=list)  # largest |∇·u| over the fluid particles
     mean_divergence: list[float] = field(default_factory=list)  # mean |∇·u| over the fluid particles
     contact_steps: list[int] = field(default_factory=list)
