@@ -55,7 +55,7 @@ class StepSolver3(StageSequence):
         self.viscous = ViscousPredictor3(self.fields, self.roles, numerics, scratch)
         self.projection = PressureProjection3(self.fields, numerics, scratch)
         self.rigid = RigidUpdate3(self.fields, self.roles, self.positions)
-        self.contact = NearContact3(self.fields)
+        self.contact = NearContact3(self.fields, setup.fluid_box)
         self.nl = self.fields.neighbours
         self.pairs = self.fields.pairs
         self.timer = PhaseTimer()
