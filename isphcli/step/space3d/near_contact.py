@@ -12,7 +12,7 @@ from ..errors import SimulationUnstable
 
 
 class NearContact3:
-    SETUP = ()
+    SETUP = ("fluid_box",)
     STATE = ()
 
     def __init__(self, fields, fluid_box=None):
