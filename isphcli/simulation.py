@@ -51,6 +51,15 @@ def describe_setup(config: CaseConfig, setup: Setup | Setup3 | None = None) -> d
     """What a run will be: particle counts by phase, spacing, groups and solver settings."""
     setup = setup if setup is not None else build_setup(config)
     n = config.numerics
+    settings = {
+        "groups": config.dimensionless_groups(),
+        "scheme": n.scheme.value,
+        "viscous": n.viscous.value,
+        "pressure_solver": n.pressure_solver.value,
+        "pressure_tolerance": n.pressure_tolerance,
+        "cfl": n.cfl,
+        "end_time": config.time.end,
+    }
     if isinstance(setup, Setup3):
         return {
             "case": config.case or "",
@@ -63,13 +72,7 @@ def describe_setup(config: CaseConfig, setup: Setup | Setup3 | None = None) -> d
             "dx": setup.dx,
             "h": setup.h,
             "wall_layers": setup.layers,
-            "groups": config.dimensionless_groups(),
-            "scheme": n.scheme.value,
-            "viscous": n.viscous.value,
-            "pressure_solver": n.pressure_solver.value,
-            "pressure_tolerance": n.pressure_tolerance,
-            "cfl": n.cfl,
-            "end_time": config.time.end,
+            **settings,
         }
     return {
         "case": config.case or "",
@@ -80,13 +83,7 @@ def describe_setup(config: CaseConfig, setup: Setup | Setup3 | None = None) -> d
         "dx": n.dx,
         "h": n.h,
         "wall_layers": n.layers,
-        "groups": config.dimensionless_groups(),
-        "scheme": n.scheme.value,
-        "viscous": n.viscous.value,
-        "pressure_solver": n.pressure_solver.value,
-        "pressure_tolerance": n.pressure_tolerance,
-        "cfl": n.cfl,
-        "end_time": config.time.end,
+        **settings,
     }
 
 

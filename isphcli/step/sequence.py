@@ -5,6 +5,8 @@ solvers and their statistics). ``advance`` is each dimension's own, running the 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -61,3 +63,26 @@ class StageSequence:
         self.projection.iterations = int(values.get("pressure_iterations", 0))
         self.projection.residual = float(values.get("pressure_residual", 0.0))
         self.viscous.iterations = int(values.get("viscous_iterations", 0))
+
+    def time_step(self) -> float:
+        """Δt = ξ min(h/|u|_max, ρ_min h² Re/μ_max, √(h/|g|)) (Eq. 18), with the stages' own limits (the repulsion's
+        near contact, the explicit viscous one); the viscous limit is dropped in implicit mode (where nothing else
+        limits the step, the fluid's own viscous limit with μ_f stands in). ``max_speed`` is the dimension's."""
+        s, F = self.settings, self.fields
+        limits = []
+        umax = self.max_speed()
+        if umax > 0:
+            limits.append(s.h / umax)
+        if s.g_step > 0:
+            limits.append(math.sqrt(s.h / s.g_step))
+        for stage_limit in (self.contact.step_limit(), self.viscous.step_limit()):
+            if stage_limit is not None:
+                limits.append(stage_limit)
+        if not limits:
+            # nothing moves and nothing drives (a fluid at rest without body force): the implicit step is
+            # limited by the fluid's own diffusion time, not by the body's penalty viscosity
+            limits.append(float(F.rho.min()) * s.h * s.h * s.reynolds / s.mu_fluid)
+        dt = s.cfl * min(limits)
+        if s.dt_max is not None:
+            dt = min(dt, s.dt_max)
+        return dt

@@ -10,7 +10,6 @@ union. The only allocations in a step are the sparse-matrix wrappers and the Kry
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -89,28 +88,9 @@ class StepSolver(StageSequence):
         self.timer = PhaseTimer()
 
     # -- time step --------------------------------------------------------------------------------
-    def time_step(self) -> float:
-        """Δt = ξ min(h/|u|_max, ρ_min h² Re/μ_max, √(h/|g|)) (Eq. 18), with the repulsion's limit near contact;
-        the viscous limit is dropped in implicit mode (where nothing else limits the step, the fluid's own viscous
-        limit with μ_f stands in)."""
-        s, F = self.settings, self.fields
-        limits = []
-        umax = integ.max_speed(self.particles.u, self.particles.v)
-        if umax > 0:
-            limits.append(s.h / umax)
-        if s.g_step > 0:
-            limits.append(math.sqrt(s.h / s.g_step))
-        for stage_limit in (self.contact.step_limit(), self.viscous.step_limit()):
-            if stage_limit is not None:
-                limits.append(stage_limit)
-        if not limits:
-            # nothing moves and nothing drives (a fluid at rest without body force): the implicit step is
-            # limited by the fluid's own diffusion time, not by the body's penalty viscosity
-            limits.append(float(F.rho.min()) * s.h * s.h * s.reynolds / s.mu_fluid)
-        dt = s.cfl * min(limits)
-        if s.dt_max is not None:
-            dt = min(dt, s.dt_max)
-        return dt
+    def max_speed(self) -> float:
+        """|u|_max over the particles (the speed limit of ``time_step``)."""
+        return integ.max_speed(self.particles.u, self.particles.v)
 
     def predict(self, dt: float):
         """The step up to the viscous predictor (Eqs. 20, 19, 6, 17, 7, 8, 23, 21): u* in ``viscous.us``, ``vs``;

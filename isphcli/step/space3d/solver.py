@@ -7,7 +7,6 @@ per-body temporaries (docs/space3d.md, The 3-D time step)."""
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
@@ -61,25 +60,10 @@ class StepSolver3(StageSequence):
         self.timer = PhaseTimer()
 
     # -- time step --------------------------------------------------------------------------------
-    def time_step(self) -> float:
-        """Δt = ξ min(h/|u|_max, ρ_min h² Re/μ_max, √(h/|g|)) (Eq. 18), the viscous limit explicit only; where
-        nothing limits the step, the fluid's own viscous limit with μ_f stands in (2-D's rule)."""
-        s, F, P = self.settings, self.fields, self.particles
-        limits = []
-        umax = integ3.max_speed(P.u, P.v, P.w)
-        if umax > 0:
-            limits.append(s.h / umax)
-        if s.g_step > 0:
-            limits.append(math.sqrt(s.h / s.g_step))
-        for stage_limit in (self.contact.step_limit(), self.viscous.step_limit()):
-            if stage_limit is not None:
-                limits.append(stage_limit)
-        if not limits:
-            limits.append(float(F.rho.min()) * s.h * s.h * s.reynolds / s.mu_fluid)
-        dt = s.cfl * min(limits)
-        if s.dt_max is not None:
-            dt = min(dt, s.dt_max)
-        return dt
+    def max_speed(self) -> float:
+        """|u|_max over the particles (the speed limit of ``StageSequence.time_step``)."""
+        P = self.particles
+        return integ3.max_speed(P.u, P.v, P.w)
 
     def predict(self, dt: float):
         """The step up to the viscous predictor (Eqs. 20, 19, 6, 17, 7, 8, 23, 21): u* in ``viscous.us``, ``vs``,
