@@ -21,6 +21,25 @@ from ..sph.neighbors import NeighborList
 from .settings import StepSettings
 
 
+def set_masses(mass, rest_density, psi, fluid, fluid_number_density, body_mass, members, body_size):
+    """m_i = ρ_i⁰/ψ_i⁰ into ``mass`` (docs/method.md, Disc geometry), the fluid's ρ_f/ψ_L where
+    ``fluid_number_density`` ψ_L is given (fluid_mass 'lattice'), and each body's masses by ``body_mass``: with
+    'geometric' scaled to ρ_s times its shape's size (area in 2-D, volume in 3-D; ``body_size``), with 'uniform'
+    ρ_s size/N each (docs/method.md, Body mass, Fluid mass). Returns each body's Σ 1/ψ_i⁰ over its size: the
+    discrete body's volume against the shape's, hence its weight. Either dimension's."""
+    mass[:] = rest_density / psi
+    if fluid_number_density is not None:
+        mass[fluid] = rest_density[fluid] / fluid_number_density
+    ratio = (np.array([np.sum(1.0 / psi[idx]) for idx in members]) / body_size if members else np.zeros(0))
+    if body_mass is BodyMass.geometric:
+        for k, idx in enumerate(members):
+            mass[idx] /= ratio[k]
+    elif body_mass is BodyMass.uniform:
+        for k, idx in enumerate(members):
+            mass[idx] = rest_density[idx] * (body_size[k] / idx.shape[0])
+    return ratio
+
+
 class ParticleRoles:
     """What each particle is, from the set-up alone: walls and their prescribed velocity, the fluid that shifting
     moves, the Dirichlet rows of the implicit solves (walls and held bodies), each particle's body."""
@@ -85,20 +104,10 @@ class ParticleFields:
         self.neighbours.build(P.x, P.y, support_count=self.pairs.count)
         pv.number_density_and_colour(P.x, P.y, self.box, self.neighbours.start, self.neighbours.index, s.h,
                                      self.colour, self.psi, self.chat)
-        self.mass[:] = P.rest_density / self.psi
-        if s.lattice_fluid_mass:
-            fluid = P.phase == FLUID
-            self.mass[fluid] = P.rest_density[fluid] / lattice_number_density(s.dx, s.h)
+        fluid_density = lattice_number_density(s.dx, s.h) if s.lattice_fluid_mass else None
         members = [B.particles[B.start[k]:B.start[k + 1]] for k in range(B.count)]
-        # Σ 1/ψ_i⁰ of each body against its shape's area A: the discrete body's volume, hence its weight
-        self.body_volume_ratio = (np.array([np.sum(1.0 / self.psi[idx]) for idx in members]) / B.area
-                                  if B.count else np.zeros(0))
-        if s.body_mass is BodyMass.geometric:
-            for k, idx in enumerate(members):
-                self.mass[idx] /= self.body_volume_ratio[k]
-        elif s.body_mass is BodyMass.uniform:
-            for k, idx in enumerate(members):
-                self.mass[idx] = P.rest_density[idx] * (B.area[k] / idx.shape[0])
+        self.body_volume_ratio = set_masses(self.mass, P.rest_density, self.psi, P.phase == FLUID, fluid_density,
+                                            s.body_mass, members, B.area)
         self.body_mass = np.array([np.sum(self.mass[idx]) for idx in members])
         self.body_inertia = np.array([np.sum(self.mass[idx] * (P.offset_x[idx] ** 2 + P.offset_y[idx] ** 2))
                                       for idx in members])

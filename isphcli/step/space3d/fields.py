@@ -9,7 +9,6 @@ import numpy as np
 import scipy.sparse as sp
 
 from ...cases.space3d import Setup3
-from ...config.models import BodyMass
 from ...particles import FLUID, SOLID, WALL
 from ...sph import properties
 from ...sph.pairs import grown_capacity
@@ -18,6 +17,7 @@ from ...sph.space3d import integration as integ3
 from ...sph.space3d import pairs as pv3
 from ...sph.space3d.kernels import lattice_number_density
 from ...sph.space3d.neighbors import NeighborList3
+from ..fields import set_masses
 from .settings import StepSettings3
 from .state import Bodies3, ParticleSet3
 
@@ -81,20 +81,10 @@ class ParticleFields3:
         self.neighbours.build(P.x, P.y, P.z, support_count=self.pairs.count)
         self.pairs.fill(P.x, P.y, P.z, self.box, self.neighbours.start, self.neighbours.index, s.h, self.colour,
                         self.psi, self.chat, counted=True)
-        self.mass[:] = P.rest_density / self.psi
-        if s.lattice_fluid_mass:
-            fluid = P.phase == FLUID
-            self.mass[fluid] = P.rest_density[fluid] / lattice_number_density(s.dx, s.h)
+        fluid_density = lattice_number_density(s.dx, s.h) if s.lattice_fluid_mass else None
         members = [B.particles[B.start[k]:B.start[k + 1]] for k in range(B.count)]
-        # Σ 1/ψ_i⁰ of each body against its fill's volume: the discrete body's volume, hence its weight
-        self.body_volume_ratio = (np.array([np.sum(1.0 / self.psi[idx]) for idx in members]) / B.volume
-                                  if B.count else np.zeros(0))
-        if s.body_mass is BodyMass.geometric:
-            for k, idx in enumerate(members):
-                self.mass[idx] /= self.body_volume_ratio[k]
-        elif s.body_mass is BodyMass.uniform:
-            for k, idx in enumerate(members):
-                self.mass[idx] = P.rest_density[idx] * (B.volume[k] / idx.shape[0])
+        self.body_volume_ratio = set_masses(self.mass, P.rest_density, self.psi, P.phase == FLUID, fluid_density,
+                                            s.body_mass, members, B.volume)
         self.body_mass = np.array([np.sum(self.mass[idx]) for idx in members])
         self.body_inertia = np.zeros((B.count, 3, 3))
         for k, idx in enumerate(members):
