@@ -54,10 +54,11 @@ def test_the_settling_speed_reaches_a_fixed_point_near_the_stokes_speed(settled)
     error = speeds[-1] / stokes - 1.0
     print(f"\nfrozen settling speed − Stokes {error:+.4%}, spread over the last 100 steps {drift:.2e}")
     assert drift < 1e-5
-    assert 0.0 < error < 0.04
+    # measured +2.237 % (D/Δx = 8, Δt = 0.05); the band is that value ± a fifth
+    assert 0.0179 < error < 0.0268
 
 
-def test_a_frozen_run_refuses_nothing_and_moves_the_bodies_in_a_moving_run():
+def test_without_the_key_the_disc_moves():
     """The default stays 'moving': the same case without the key moves the disc in its first steps."""
     overrides = {k: v for k, v in FROZEN.items() if k != "numerics__particle_motion"}
     config = load("sdd_creeping", **overrides)
