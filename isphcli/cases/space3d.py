@@ -3,7 +3,9 @@
 item 3, groundwork; docs/space3d.md, The ten Cate set-up).
 
 The 3-D time step (``step/space3d``) runs it; ``setup_from_config`` builds it from a 3-D case config
-(``domain.depth`` set: docs/cases.md, ten Cate). ``closed_box`` is the same box without a body.
+(``domain.depth`` set: docs/cases.md, ten Cate). ``closed_box`` is the same box without a body;
+``periodic_cube`` a cube of fluid periodic along every axis, no walls and no body (the decaying Beltrami flow of
+tests/step3d/test_beltrami.py: the step's stages run on it as they are).
 
 What it builds, as ``cases/builders.py::build`` builds the 2-D ``Setup``:
 
@@ -48,7 +50,8 @@ TEN_CATE_CENTRE_HEIGHT = 127.5 / 15.0  # the sphere's centre above the bottom at
 
 @dataclass(frozen=True)
 class Setup3:
-    """A sphere in a closed box as particle arrays (module docstring). Lengths in the sphere's diameter."""
+    """A sphere in a closed box as particle arrays (module docstring), or a box of fluid alone, closed or
+    periodic. Lengths in the sphere's diameter."""
 
     x: np.ndarray  # float64, all particles: fluid and wall lattice first, then the sphere
     y: np.ndarray
@@ -159,6 +162,32 @@ def closed_box(resolution: float, box_size, h_ratio: float = 1.0, layers: int | 
         diameter=float(diameter), box=lattice.box, dx=dx, h=h, layers=int(layers), counts=counts,
         box_size=tuple(float(b) for b in box_size), fluid_box=fluid_box,
         walls=tuple((a, p) for a in range(3) for p in (0.0, fluid_box[a])))
+
+
+def periodic_cube(across: int, length: float = 1.0, jitter: float = 0.0, seed: int = 0) -> Setup3:
+    """Fluid filling the cube [0, ``length``)³, periodic along every axis: the simple cubic lattice
+    ((i+½)Δx, (j+½)Δx, (k+½)Δx), Δx = ``length``/``across``, h = Δx, each coordinate moved by up to
+    ``jitter`` Δx (uniform, from ``seed``) and wrapped into the cube. No walls (``walls`` empty, ``layers`` 0) and
+    no body."""
+    if across < 1 or not 0.0 <= jitter < 0.5:
+        raise ValueError(f"periodic_cube: across must be ≥ 1 and jitter in [0, 0.5), got {across} and {jitter}")
+    dx = length / across
+    sites = (np.arange(across) + 0.5) * dx
+    x, y, z = (a.ravel().copy() for a in np.meshgrid(sites, sites, sites, indexing="ij"))
+    if jitter:
+        rng = np.random.default_rng(seed)
+        for a in (x, y, z):
+            a += jitter * dx * rng.uniform(-1.0, 1.0, a.size)
+            a %= length
+    n = x.size
+    zeros = np.zeros(n)
+    side = (float(length),) * 3
+    return Setup3(
+        x=x, y=y, z=z, phase=np.full(n, FLUID, np.int8), body=np.full(n, -1, np.int32), volume=np.full(n, dx ** 3),
+        offset_x=zeros, offset_y=zeros.copy(), offset_z=zeros.copy(), wall_axis=np.full(n, -1, np.int8),
+        wall_plane=zeros.copy(), body_start=np.zeros(1, np.int64), body_particles=np.zeros(0, np.int64),
+        ref=np.zeros((0, 3)), diameter=1.0, box=Box3(0.0, 0.0, 0.0, *side, True, True, True), dx=dx, h=dx,
+        layers=0, counts=(across,) * 3, box_size=side, fluid_box=side, walls=())
 
 
 def setup_from_config(config) -> Setup3:

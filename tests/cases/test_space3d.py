@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from isphcli.cases.space3d import TEN_CATE_BOX, TEN_CATE_CENTRE_HEIGHT, Setup3, sphere_in_box
+from isphcli.cases.space3d import TEN_CATE_BOX, TEN_CATE_CENTRE_HEIGHT, Setup3, periodic_cube, sphere_in_box
 from isphcli.particles import FLUID, SOLID, WALL
 from isphcli.sph.space3d.kernels import QUINTIC_SUPPORT
 from isphcli.sph.space3d.neighbors import NeighborList3
@@ -141,3 +141,35 @@ def test_the_supports_next_to_the_sphere_are_full(setup, supports):
     assert near.sum() == 776
     assert cache.count[near].min() >= 91
     assert a_trace[near].min() > 2.7 and a_trace[near].max() < 3.1
+
+
+@pytest.mark.parametrize("jitter", [0.0, 0.1])
+def test_the_periodic_cube_is_fluid_with_every_support_full(jitter):
+    """8³ fluid particles in the periodic unit cube, none moved by more than the jitter, and every particle's
+    support (r < 3h, h = Δx) holds what it holds inside an unbounded lattice: on the lattice the sites with
+    0 < |m| < 3 (92), jittered the brute-force count by the minimum image."""
+    n = 8
+    s = periodic_cube(n, jitter=jitter, seed=3)
+    assert s.n == n ** 3 and np.all(s.phase == FLUID) and np.all(s.body == -1) and np.all(s.wall_axis == -1)
+    assert s.box.periodic_x and s.box.periodic_y and s.box.periodic_z and s.walls == () and s.ref.shape == (0, 3)
+    dx = 1.0 / n
+    assert s.dx == dx and s.h == dx and np.allclose(s.volume, dx ** 3)
+    lattice = periodic_cube(n)
+    moved = np.array([(a - b + 0.5) % 1.0 - 0.5 for a, b in ((s.x, lattice.x), (s.y, lattice.y), (s.z, lattice.z))])
+    assert np.abs(moved).max() <= jitter * dx + 1e-15
+    nl = NeighborList3(s.n, s.box, QUINTIC_SUPPORT * s.h, 0.0)
+    count = np.zeros(s.n, np.int32)
+    nl.build(s.x, s.y, s.z, count)
+    r = np.array([[(a[i] - a + 0.5) % 1.0 - 0.5 for i in range(s.n)] for a in (s.x, s.y, s.z)])
+    distance = np.sqrt(np.sum(r ** 2, axis=0))
+    expected = np.sum((distance > 0.0) & (distance < QUINTIC_SUPPORT * s.h), axis=1)
+    assert np.array_equal(count, expected)
+    if not jitter:
+        m = np.arange(-3, 4)
+        offsets = np.sqrt(np.add.outer(np.add.outer(m ** 2, m ** 2), m ** 2))
+        assert np.all(count == np.sum((offsets > 0) & (offsets < 3))) and count[0] == 92
+
+
+def test_the_periodic_cube_refuses_a_jitter_that_could_swap_sites():
+    with pytest.raises(ValueError, match="jitter in"):
+        periodic_cube(8, jitter=0.5)

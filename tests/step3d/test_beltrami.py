@@ -24,7 +24,7 @@ from isphcli.step.space3d import StepSolver3
 from isphcli.step.space3d.settings import default_numerics
 from isphcli.step.timer import PhaseTimer
 
-from .helpers import periodic_cube
+from isphcli.cases.space3d import periodic_cube
 
 K = 2.0 * math.pi
 RE = 1.0
