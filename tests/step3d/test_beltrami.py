@@ -69,8 +69,9 @@ def _decay_errors(jitter, steps):
 def test_the_viscous_predictor_decays_the_beltrami_flow_at_second_order_in_space():
     """200 steps, νk²Δt = 10⁻³: backward Euler's own error, (νk²)²TΔt/2 = 10⁻⁴ relative, is below 3 % of the
     finest spatial error. On the lattice the modes are the operator's eigenvectors, so the error is the decay
-    rate's alone (measured 1.398e-2, 6.397e-3, 3.668e-3 at 8, 12, 16 per wavelength; orders 1.93, 1.93; at 400
-    steps and 24 per wavelength 1.644e-3, order 1.95), the amplitude high (the discrete rate below νk²)."""
+    rate's alone (measured 1.398e-2, 6.397e-3, 3.668e-3 at 8, 12, 16 per wavelength; orders 1.93, 1.93; at 800
+    steps 1.392e-2 to 3.595e-3 and 1.620e-3 at 24, orders 1.94, 1.96, 1.97), the amplitude high (the discrete
+    rate below νk²)."""
     errors, amplitudes = _decay_errors(0.0, 200)
     orders = analytic.observed_order(errors, ACROSS)
     print("errors", [f"{e:.4e}" for e in errors], "amplitude", [f"{a:+.4e}" for a in amplitudes], "orders",
