@@ -9,9 +9,10 @@ the viscous predictor (``ViscousPredictor3``, the implicit Laplacian-form system
 
 Errors are relative L2 over the three components (or of p less its mean), orders between successive
 resolutions (``analytic.observed_order``); the jittered lattice moves each coordinate by up to 0.1 Δx (seed 11).
-The measured values are in docs/results.md (3-D: the decaying Beltrami flow); each bound is the measured error
-plus 5 %, a margin for round-off and the solvers' 10⁻¹² tolerances, which move the errors by less than 10⁻⁶ of
-themselves."""
+The measured values are in docs/results.md (3-D: the decaying Beltrami flow, benchmarks/beltrami3d.py); each bound
+is the measured error plus 5 %. The errors are bitwise the same on one and two threads, and the solvers'
+tolerances at 10⁻⁹ instead of 10⁻¹² move them by 3e-8 of themselves (jittered, 12 per wavelength): the margin
+passes any such change and trips on a change of the discretisation that costs 5 % of the error."""
 
 from __future__ import annotations
 
@@ -20,11 +21,10 @@ import math
 import numpy as np
 
 from isphcli import analytic
+from isphcli.cases.space3d import periodic_cube
 from isphcli.step.space3d import StepSolver3
 from isphcli.step.space3d.settings import default_numerics
 from isphcli.step.timer import PhaseTimer
-
-from isphcli.cases.space3d import periodic_cube
 
 K = 2.0 * math.pi
 RE = 1.0
