@@ -24,4 +24,3 @@ def box_solver(across=8, reduced_gravity=False, **numerics):
     setup = closed_box(across, (1.0, 1.0, 1.0))
     return StepSolver3(setup, reynolds=1.0, density_ratio=1.0, reduced_gravity=reduced_gravity,
                        numerics=default_numerics(**numerics))
-
