@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .output.series import particle_fields
+
 
 @dataclass
 class ProgressInfo:
@@ -88,6 +90,8 @@ class RunRecord:
     particle_u: list[np.ndarray] = field(default_factory=list)
     particle_v: list[np.ndarray] = field(default_factory=list)
     particle_p: list[np.ndarray] = field(default_factory=list)
+    particle_z: list[np.ndarray] = field(default_factory=list)  # 3-D only
+    particle_w: list[np.ndarray] = field(default_factory=list)
 
     status: str = "running"  # completed | failed: REASON | interrupted
     steps: int = 0
@@ -98,6 +102,21 @@ class RunRecord:
     @property
     def particles(self) -> int:
         return int(self.particle_phase.shape[0])
+
+    @property
+    def dimension(self) -> int:
+        """2, or 3 for a run of a 3-D config (the run loop sets ``attrs["dimension"]``)."""
+        return int(self.attrs.get("dimension", 2))
+
+    @property
+    def frame_fields(self) -> tuple[str, ...]:
+        """The names of the particle fields a frame holds, in the order a sink's ``frame`` receives them:
+        ``particle_x, _y, _u, _v, _p`` in 2-D, ``particle_x, _y, _z, _u, _v, _w, _p`` in 3-D."""
+        return tuple(particle_fields(self.dimension))
+
+    def kept_frames(self) -> tuple[list, ...]:
+        """The record's lists of kept frames, one per ``frame_fields`` entry."""
+        return tuple(getattr(self, name) for name in self.frame_fields)
 
     @property
     def frames_streamed(self) -> int:
@@ -130,16 +149,16 @@ class FrameSink:
     """Where the run loop hands its particle frames, and tells about new samples and checkpoints.
 
     ``start`` is called when the run starts, before its first sample (``resumed``: with the checkpoint's record);
-    ``frame`` after the frame's time was appended to ``record.frame_time`` (the arrays are the solver's own:
-    a sink that keeps them copies them); ``sample`` after each sample; ``sync`` before a checkpoint is
+    ``frame`` after the frame's time was appended to ``record.frame_time``, with the particle fields in the
+    order of ``record.frame_fields`` (x, y, u, v, p in 2-D; x, y, z, u, v, w, p in 3-D; the arrays are the
+    solver's own: a sink that keeps them copies them); ``sample`` after each sample; ``sync`` before a checkpoint is
     written, so that the checkpoint never counts a frame the sink does not hold.
     """
 
     def start(self, record: RunRecord, resumed: bool = False) -> None:
         pass
 
-    def frame(self, record: RunRecord, x: np.ndarray, y: np.ndarray, u: np.ndarray, v: np.ndarray,
-              p: np.ndarray) -> None:
+    def frame(self, record: RunRecord, *fields: np.ndarray) -> None:
         raise NotImplementedError
 
     def sample(self, record: RunRecord) -> None:
@@ -158,9 +177,6 @@ class KeepFrames(FrameSink):
                              f"not kept in the checkpoint: resume it with the run file's stream "
                              f"(isphcli.output.stream.RunFileStream)")
 
-    def frame(self, record, x, y, u, v, p) -> None:
-        record.particle_x.append(np.array(x))
-        record.particle_y.append(np.array(y))
-        record.particle_u.append(np.array(u))
-        record.particle_v.append(np.array(v))
-        record.particle_p.append(np.array(p))
+    def frame(self, record, *fields) -> None:
+        for kept, values in zip(record.kept_frames(), fields, strict=True):
+            kept.append(np.array(values))

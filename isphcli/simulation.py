@@ -7,8 +7,8 @@ and the sweeps.
 
 A 3-D config (``domain.depth`` set) runs ``step.space3d.StepSolver3`` over ``cases.space3d.setup_from_config``
 in the same loop: the same time-step control, sampling, progress, checkpoints and failure handling; its samples
-add z, the vectors' third components and the gap to the bottom (``_sample3``), and it writes no particle frames
-(the config refuses them: docs/cases.md, ten Cate).
+add z, the vectors' third components and the gap to the bottom (``_sample3``), and its particle frames z and the
+z-velocity w (``_frame``, ``RunRecord.frame_fields``).
 """
 
 from __future__ import annotations
@@ -177,10 +177,14 @@ class _Guarded(FrameSink):
                 self.error = exc
 
 
-def _frame(record: RunRecord, solver: StepSolver, t: float, sink: FrameSink) -> None:
+def _frame(record: RunRecord, solver: StepSolver | StepSolver3, t: float, sink: FrameSink) -> None:
+    """A particle frame at ``t``: the fields of ``record.frame_fields`` (z and w too in 3-D)."""
     P = solver.particles
     record.frame_time.append(t)
-    sink.frame(record, P.x, P.y, P.u, P.v, solver.reported_pressure())
+    if isinstance(solver, StepSolver3):
+        sink.frame(record, P.x, P.y, P.z, P.u, P.v, P.w, solver.reported_pressure())
+    else:
+        sink.frame(record, P.x, P.y, P.u, P.v, solver.reported_pressure())
 
 
 def run_simulation(

@@ -621,10 +621,6 @@ def dimension_problem(config: "CaseConfig") -> str | None:
                                     ("angle", body.angle != 0.0, "0")):
             if value:
                 return (f"bodies.{k}.{key}: the 3-D case releases a free sphere at rest; allowed: {allowed}")
-    if config.output.particle_frames:
-        return "output.particle_frames: true: the 3-D case writes no particle frames yet; allowed: false"
-    if config.time.frame_interval is not None:
-        return "time.frame_interval: the 3-D case writes no particle frames yet; allowed: null"
     missing = missing_in_3d(config.numerics)
     if missing:
         return "the 3-D step does not have: " + "; ".join(missing)

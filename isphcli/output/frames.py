@@ -1,6 +1,7 @@
 """Reading a run file's particle frames for the pictures and the gridded fields (``render``, ``grid``): the frames
 and body series of a run (``open_run``), the choice of frames, the corrected particle operators at a frame and
-the bodies' placement at any time."""
+the bodies' placement at any time. A 3-D run's frame holds z and w too, and the particles near the mid-plane
+slice the pictures draw (``mid_plane``)."""
 
 from __future__ import annotations
 
@@ -33,6 +34,12 @@ class Frame:
     u: np.ndarray
     v: np.ndarray
     p: np.ndarray
+    # 3-D only: z, the z-velocity, the plane y = plane_y drawn and the indices of the particles within one
+    # spacing of it (``mid_plane``)
+    z: np.ndarray | None = None
+    w: np.ndarray | None = None
+    plane_y: float | None = None
+    drawn: np.ndarray | None = None
 
 
 @dataclass
@@ -48,21 +55,38 @@ class RunView:
     body_x: np.ndarray
     body_y: np.ndarray
     body_theta: np.ndarray
+    body_z: np.ndarray | None = None  # 3-D only
     _setup: object = field(default=None, repr=False)
     _initial: object = field(default=None, repr=False)
+
+    @property
+    def dimension(self) -> int:
+        return self.config.dimension
 
     def frame(self, k: int) -> Frame:
         ds = self.ds
         get = lambda name: np.asarray(ds[name][k].values, dtype=np.float64)  # one frame, not the whole array  # noqa: E731
-        return Frame(k, float(self.frame_times[k]), get("particle_x"), get("particle_y"), get("particle_u"),
-                     get("particle_v"), get("particle_p"))
+        frame = Frame(k, float(self.frame_times[k]), get("particle_x"), get("particle_y"), get("particle_u"),
+                      get("particle_v"), get("particle_p"))
+        if self.dimension == 3:
+            frame.z, frame.w = get("particle_z"), get("particle_w")
+            frame.plane_y = plane_y(self, frame.time)
+            frame.drawn = mid_plane(frame.y, frame.plane_y, self.setup.dx)
+        return frame
 
     @property
     def setup(self):
+        """The case's initial set-up (its box, spacing, walls): ``cases.builders.build`` in 2-D,
+        ``cases.space3d.setup_from_config`` in 3-D."""
         if self._setup is None:
-            from ..cases.builders import build
+            if self.dimension == 3:
+                from ..cases.space3d import setup_from_config
 
-            self._setup = build(self.config)
+                self._setup = setup_from_config(self.config)
+            else:
+                from ..cases.builders import build
+
+                self._setup = build(self.config)
         return self._setup
 
     def close(self) -> None:
@@ -99,7 +123,10 @@ def open_run(path: str | os.PathLike) -> RunView:
             phase=np.asarray(ds["particle_phase"].values, dtype=np.int8),
             body_time=np.asarray(ds["time"].values, dtype=np.float64),
             body_x=series("body_x"), body_y=series("body_y"), body_theta=series("body_theta"),
+            body_z=series("body_z") if config.dimension == 3 else None,
         )
+        if config.dimension == 3 and "particle_z" not in ds.variables:
+            raise RenderError(f"{path}: a 3-D run file without particle_z and particle_w: its frames cannot be drawn")
     except BaseException:
         ds.close()
         raise
@@ -172,6 +199,24 @@ def particle_operators(x, y, phase, config, box) -> ParticleOperators:
     by_moment = config.numerics.laplacian_normalisation is LaplacianNormalisation.second_moment
     return ParticleOperators.at(x, y, box, config.numerics.h, colour=(np.asarray(phase) == SOLID),
                                 by_moment=by_moment)
+
+
+def plane_y(view: RunView, t: float) -> float:
+    """The y of a 3-D run's picture plane at time ``t``: the sphere's centre (its series interpolated), or the
+    middle of the fluid box's depth when the case has no body."""
+    if view.config.bodies:
+        if view.body_time.size == 0:
+            return float(view.config.bodies[0].center[1])
+        return float(np.interp(t, view.body_time, view.body_y[:, 0]))
+    return 0.5 * float(view.setup.fluid_box[1])
+
+
+def mid_plane(y: np.ndarray, plane: float, dx: float) -> np.ndarray:
+    """Indices of the particles within one spacing of the plane y = ``plane`` (|y − plane| ≤ Δx): every particle
+    that can be the nearest one, within Δx, to a point of the plane, which is what a picture's pixel shows. (A
+    band of half a spacing leaves holes where the lattice's layers sit on its faces, as they do when the plane
+    lies midway between two layers, and the particles drift across them.)"""
+    return np.flatnonzero(np.abs(np.asarray(y) - plane) <= dx)
 
 
 def body_state(view: RunView, t: float) -> list[tuple[float, float, float]]:

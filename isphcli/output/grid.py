@@ -224,6 +224,9 @@ def grid_frames(run_path, spacing: float | None = None, times=None, order: int =
     except RenderError as exc:
         raise GridError(str(exc)) from None
     try:
+        if view.dimension == 3:
+            raise GridError(f"{run_path}: a 3-D run file (domain.depth set): --grid interpolates onto a 2-D grid "
+                            "only; allowed for a 3-D run: isph export --vtk DIR, isph render (a mid-plane slice)")
         try:
             chosen = choose_frames(view.frame_times, "all" if times is None else times, run_path)
         except RenderError as exc:

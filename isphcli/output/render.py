@@ -11,6 +11,15 @@ Vorticity ω = ∂v/∂x − ∂u/∂y is computed from the stored velocities wi
 (Eq. 13) over the frame's positions: number density ψ (Eq. 6), V = 1/ψ, correction tensor a⁻¹ (Eq. 17),
 smoothing length and box of the stored config, as the solver's step computes them.
 
+A 3-D run (``domain.depth`` set) is drawn as the slice y = y_c through the sphere's centre (the middle of the
+depth without a body), in the x-z plane, with the sphere's outline: each pixel of the plane takes the value of
+its nearest particle in 3-D (the slice of the particles' 3-D Voronoi mosaic), white beyond Δx, among the
+particles within Δx of the plane (``frames.mid_plane``, ``nearest_particle_slice``). Its vorticity is the
+component normal to the picture, ω_⊥ = ∂w/∂x − ∂u/∂z (counter-clockwise in the picture positive, x to the
+right and z up: −ω_y), by the 3-D corrected gradient (``plane_vorticity``); its speed is the whole
+|u| = √(u² + v² + w²). The undisturbed flows (``--relative``) and the streamlines need the 2-D interpolation
+and are refused there (``check_3d``).
+
 Figures use matplotlib's Agg back end (no display needed). ``render`` is the one entry point.
 """
 
@@ -28,7 +37,7 @@ import numpy as np
 
 from .frames import (  # noqa: F401  (re-exported: the render API reads and draws through these)
     DEFAULT_FRAMES, FLUID, SOLID, WALL, Frame, ParticleOperators, RenderError, RunView, body_state, choose_frames,
-    open_run, parse_times, particle_operators,
+    mid_plane, open_run, parse_times, particle_operators,
 )
 
 FIELDS = ("vorticity", "speed", "pressure", "dynamic_pressure", "phase")
@@ -51,6 +60,9 @@ FIELD_STYLE = {
     "dynamic_pressure": ("dynamic pressure p − ρ_f g·r [ρ_f U²]", "coolwarm"),
     "phase": ("phase", None),
 }
+# a 3-D run's slice: the component of ω normal to the x-z picture, and the whole speed
+FIELD_STYLE_3D = {**FIELD_STYLE, "vorticity": ("vorticity ω_⊥ = ∂w/∂x − ∂u/∂z [U/L]", "RdBu_r"),
+                  "speed": ("speed |u| = √(u² + v² + w²) [U]", "viridis")}
 PHASE_COLOURS = ("#bcd7ee", "#e08a2c", "#9e9e9e")  # fluid, solid, wall
 PHASE_NAMES = ("fluid", "solid", "wall")
 WALL_RGBA = (0.62, 0.62, 0.62, 1.0)
@@ -62,6 +74,52 @@ def vorticity(x, y, u, v, phase, config, box) -> np.ndarray:
     """ω = ∂v/∂x − ∂u/∂y at every particle with the corrected gradient of Eq. (13), as the step computes it
     (``particle_operators``)."""
     return particle_operators(x, y, phase, config, box).vorticity(u, v)
+
+
+def plane_vorticity(view: RunView, frame: Frame) -> np.ndarray:
+    """ω_⊥ = ∂w/∂x − ∂u/∂z (= −ω_y) at a 3-D frame's drawn particles (``frame.drawn``), with the 3-D corrected
+    gradient of Eq. (13) (``sph.space3d.pairs.ParticleOperators3``: ψ with its self term, V = 1/ψ, a⁻¹ of Eq. 17)
+    over the particles within the kernel's reach of the slice, which hold every neighbour of a drawn particle."""
+    from ..config.models import LaplacianNormalisation
+    from ..sph.space3d.kernels import QUINTIC_SUPPORT
+    from ..sph.space3d.pairs import ParticleOperators3
+
+    setup = view.setup
+    near = np.flatnonzero(np.abs(frame.y - frame.plane_y) <= setup.dx + QUINTIC_SUPPORT * setup.h)
+    by_moment = view.config.numerics.laplacian_normalisation is LaplacianNormalisation.second_moment
+    ops = ParticleOperators3.at(frame.x[near], frame.y[near], frame.z[near], setup.box, setup.h,
+                                colour=(view.phase[near] == SOLID), by_moment=by_moment)
+    du, dw = ops.gradient(frame.u[near]), ops.gradient(frame.w[near])
+    drawn_in_near = np.searchsorted(near, frame.drawn)  # both sorted, the drawn particles among the near ones
+    return (dw[0] - du[2])[drawn_in_near]
+
+
+def hydrostatic_pressure3(view: RunView, frame: Frame) -> np.ndarray:
+    """ρ_f g·(r − r_top) at a 3-D frame's drawn particles, r_top the fluid box's face that g points away from
+    (what ``StepSolver3.reported_pressure`` adds back with the reduced gravity form)."""
+    out = np.zeros(frame.drawn.size)
+    for g, r, top in zip(map(float, view.config.physics.gravity), (frame.x, frame.y, frame.z), view.setup.fluid_box):
+        if g != 0.0:
+            out += g * (r[frame.drawn] - (top if g < 0 else 0.0))
+    return out
+
+
+def drawn_phase(view: RunView, frame: Frame) -> np.ndarray:
+    """The phases of the particles a picture of ``frame`` draws: all of them in 2-D, the slice's in 3-D."""
+    return view.phase if frame.drawn is None else view.phase[frame.drawn]
+
+
+def check_3d(view: RunView, relative: str | None, streamlines: bool) -> None:
+    """``RenderError`` for the options a 3-D run's slice does not have (they need the 2-D interpolation)."""
+    if view.dimension != 3:
+        return
+    allowed = f"allowed for a 3-D run: --field {'|'.join(FIELDS)}, --times, --out, --animate, --dpi, --fps, --range"
+    if relative is not None:
+        raise RenderError(f"{view.path}: --relative {relative}: a 3-D run is drawn as a mid-plane slice, and the "
+                          f"undisturbed flows need the 2-D interpolation; {allowed}")
+    if streamlines:
+        raise RenderError(f"{view.path}: --streamlines: a 3-D run is drawn as a mid-plane slice, and the streamlines "
+                          f"need the 2-D interpolation; {allowed}")
 
 
 def hydrostatic_pressure(config, x, y) -> np.ndarray:
@@ -132,6 +190,11 @@ def undisturbed(view: RunView, relative: str, x, y) -> dict[str, np.ndarray]:
 
 
 def field_values(view: RunView, frame: Frame, name: str, relative: str | None = None) -> np.ndarray:
+    """The field ``name`` at the particles a picture of ``frame`` draws (all in 2-D, the slice in 3-D)."""
+    if name not in FIELDS:
+        raise RenderError(f"{view.path}: --field: {name!r} is not a field; allowed values: {', '.join(FIELDS)}")
+    if frame.drawn is not None:
+        return _slice_values(view, frame, name)
     if relative is not None:
         base = undisturbed(view, relative, frame.x, frame.y)
         if name == "vorticity":
@@ -149,9 +212,21 @@ def field_values(view: RunView, frame: Frame, name: str, relative: str | None = 
         return frame.p
     if name == "dynamic_pressure":
         return frame.p - hydrostatic_pressure(view.config, frame.x, frame.y)
-    if name == "phase":
-        return view.phase.astype(np.float64)
-    raise RenderError(f"{view.path}: --field: {name!r} is not a field; allowed values: {', '.join(FIELDS)}")
+    return view.phase.astype(np.float64)
+
+
+def _slice_values(view: RunView, frame: Frame, name: str) -> np.ndarray:
+    """``field_values`` of a 3-D frame: at its drawn particles."""
+    k = frame.drawn
+    if name == "vorticity":
+        return plane_vorticity(view, frame)
+    if name == "speed":
+        return np.sqrt(frame.u[k] ** 2 + frame.v[k] ** 2 + frame.w[k] ** 2)
+    if name == "pressure":
+        return frame.p[k]
+    if name == "dynamic_pressure":
+        return frame.p[k] - hydrostatic_pressure3(view, frame)
+    return view.phase[k].astype(np.float64)
 
 
 def frame_limits(name: str, values: np.ndarray, phase: np.ndarray) -> tuple[float, float] | None:
@@ -219,8 +294,12 @@ class FieldCache:
 # ------------------------------------------------------------------------------------------ drawing
 
 
-def picture_extent(config) -> tuple[float, float, float, float]:
-    """x0, x1, y0, y1 of the picture: the fluid region and its wall layers (no walls on a periodic axis)."""
+def picture_extent(config, setup=None) -> tuple[float, float, float, float]:
+    """x0, x1, y0, y1 of the picture: the fluid region and its wall layers (no walls on a periodic axis); for a
+    3-D run (``setup`` its ``Setup3``) x0, x1, z0, z1 of the x-z slice, the fluid box and its wall layers."""
+    if config.dimension == 3:
+        wall = setup.layers * setup.dx
+        return -wall, setup.fluid_box[0] + wall, -wall, setup.fluid_box[2] + wall
     num, dom = config.numerics, config.domain
     wall = num.layers * num.dx
     px, py = (0.0 if dom.periodic_x else wall), (0.0 if dom.periodic_y else wall)
@@ -257,6 +336,27 @@ def nearest_particle_raster(x, y, extent, shape, periodic, lengths, reach):
     out = np.full(dist.shape, -1, np.int64)
     out[found] = ids[nearest[found]]
     return out.reshape(ny, nx)
+
+
+def nearest_particle_slice(x, y, z, plane, extent, shape, reach):
+    """Index (into x, y, z) of the particle nearest in 3-D to every pixel centre (x, ``plane``, z) of a raster of
+    the x-z plane (row 0 at the top); −1 where no particle lies within ``reach``."""
+    from scipy.spatial import cKDTree
+
+    x0, x1, z0, z1 = extent
+    nz, nx = shape
+    px = x0 + (np.arange(nx) + 0.5) * (x1 - x0) / nx
+    pz = z1 - (np.arange(nz) + 0.5) * (z1 - z0) / nz
+    gx, gz = np.meshgrid(px, pz)
+    out = np.full(gx.size, -1, np.int64)
+    if len(x) == 0:
+        return out.reshape(nz, nx)
+    tree = cKDTree(np.column_stack([x, y, z]))
+    dist, nearest = tree.query(np.column_stack([gx.ravel(), np.full(gx.size, float(plane)), gz.ravel()]),
+                               distance_upper_bound=reach)
+    found = np.isfinite(dist)
+    out[found] = nearest[found]
+    return out.reshape(nz, nx)
 
 
 @dataclass
@@ -303,12 +403,14 @@ class FramePainter:
         self.view, self.name, self.dpi, self.relative = view, name, dpi, relative
         self.streamlines, self.stream_artists = streamlines, []
         cfg = view.config
-        self.extent = picture_extent(cfg)
+        self.three_d = view.dimension == 3
+        self.style = FIELD_STYLE_3D if self.three_d else FIELD_STYLE
+        self.extent = picture_extent(cfg, view.setup if self.three_d else None)
         self.layout = lay = layout(self.extent, dpi)
         self.fig = plt.figure(figsize=(lay.fig_w, lay.fig_h), dpi=dpi)
         self.ax = self.fig.add_axes(lay.axes)
         self.cax = self.fig.add_axes(lay.colourbar)
-        label, cmap_name = FIELD_STYLE[name]
+        label, cmap_name = self.style[name]
         if relative is not None:
             label = RELATIVE_STYLE[name]
         if name == "phase":
@@ -331,8 +433,11 @@ class FramePainter:
         self.ax.set_xlim(x0, x1)
         self.ax.set_ylim(y0, y1)
         self.ax.set_xlabel("x [L]")
-        self.ax.set_ylabel("y [L]")
+        self.ax.set_ylabel("z [L]" if self.three_d else "y [L]")
         dom = cfg.domain
+        if self.three_d:
+            self._slice_frame(view, cfg)
+            return
         self.periodic = (dom.periodic_x, dom.periodic_y)
         self.lengths = (dom.width, dom.height)
         # the fluid region's boundary (the walls' inner faces)
@@ -351,11 +456,32 @@ class FramePainter:
             self.bodies.append((b, a, copies))
         self.title = self.fig.text(0.5, 1.0 - 0.12 / lay.fig_h, "", ha="center", va="top", fontsize=9.5)
 
+    def _slice_frame(self, view: RunView, cfg) -> None:
+        """The 3-D slice's fixed parts: the fluid box's outline in x-z and the sphere's outline, a circle."""
+        from matplotlib.patches import Circle
+
+        setup = view.setup
+        self.periodic, self.lengths = (False, False), (setup.fluid_box[0], setup.fluid_box[2])
+        w, h = self.lengths
+        self.ax.plot([0, w, w, 0, 0], [0, 0, h, h, 0], color="0.35", lw=0.5)
+        self.bodies = []
+        for b in cfg.bodies:
+            outline = Circle((0, 0), 0.5 * b.diameter, fill=False, edgecolor="black", lw=1.0)
+            self.ax.add_patch(outline)
+            (centre,) = self.ax.plot([], [], marker="+", color="black", ms=6, mew=1.0, ls="none")
+            self.bodies.append((outline, centre))
+        self.title = self.fig.text(0.5, 1.0 - 0.12 / self.layout.fig_h, "", ha="center", va="top", fontsize=9.5)
+
     def raster_rgba(self, frame: Frame, values: np.ndarray) -> np.ndarray:
-        num = self.view.config.numerics
-        nearest = nearest_particle_raster(frame.x, frame.y, self.extent, self.layout.raster, self.periodic,
-                                          self.lengths, reach=num.dx)
-        phase = self.view.phase
+        """The picture's pixels: each its nearest drawn particle's value through the colour map."""
+        if self.three_d:
+            d = frame.drawn
+            nearest = nearest_particle_slice(frame.x[d], frame.y[d], frame.z[d], frame.plane_y, self.extent,
+                                             self.layout.raster, reach=self.view.setup.dx)
+        else:
+            nearest = nearest_particle_raster(frame.x, frame.y, self.extent, self.layout.raster, self.periodic,
+                                              self.lengths, reach=self.view.config.numerics.dx)
+        phase = drawn_phase(self.view, frame)
         rgba = np.empty(nearest.shape + (4,))
         void = nearest < 0
         idx = np.where(void, 0, nearest)
@@ -367,6 +493,9 @@ class FramePainter:
 
     def draw(self, frame: Frame, values: np.ndarray) -> None:
         self.image.set_data(self.raster_rgba(frame, values))
+        if self.three_d:
+            self._draw_sphere(frame)
+            return
         for (b, a, copies), (bx, by, theta) in zip(self.bodies, body_state(self.view, frame.time)):
             angle = math.radians(b.angle) + theta
             for ox, oy, outline, spoke, centre in copies:
@@ -388,6 +517,19 @@ class FramePainter:
         lines.append(f"{label} at t = {frame.time:.4g}")
         if self.streamlines:
             self.draw_streamlines(frame)
+        self.title.set_text("\n".join(lines))
+
+    def _draw_sphere(self, frame: Frame) -> None:
+        """A 3-D frame's sphere (its centre's x and z from the body series at the frame time) and title."""
+        view = self.view
+        for k, (outline, centre) in enumerate(self.bodies):
+            cx, cz = (float(np.interp(frame.time, view.body_time, s[:, k])) for s in (view.body_x, view.body_z))
+            outline.set_center((cx, cz))
+            centre.set_data([cx], [cz])
+        head = textwrap.shorten(view.config.label, width=2 * self.layout.title_chars, placeholder=" …")
+        lines = textwrap.wrap(head, self.layout.title_chars)[:2]
+        label = self.style[self.name][0].split(" [")[0]
+        lines.append(f"{label}, slice y = {frame.plane_y:.4g}, at t = {frame.time:.4g}")
         self.title.set_text("\n".join(lines))
 
     def streamline_grid(self):
@@ -508,6 +650,7 @@ def render(run_path: str | os.PathLike, *, field_name: str = "vorticity", times=
             raise RenderError(f"{run_path}: --out {out}: is a file; give a directory")
     view = open_run(run_path)
     try:
+        check_3d(view, relative, streamlines)
         check_relative(view, field_name, relative)
         chosen = choose_frames(view.frame_times, times, run_path)
         if pictures:
@@ -524,7 +667,8 @@ def render(run_path: str | os.PathLike, *, field_name: str = "vorticity", times=
             # every frame's field first: the colour limits are shared by all the pictures
             stats = []
             for k in chosen:
-                stats.append(frame_limits(field_name, values.get(k), view.phase))
+                frame = view.frame(k)
+                stats.append(frame_limits(field_name, values.get(k, frame), drawn_phase(view, frame)))
                 if progress:
                     progress("advance", 1)
             lim = combine_limits(field_name, stats)
@@ -621,4 +765,4 @@ def stderr_is_terminal() -> bool:
 
 __all__ = ["render", "RenderError", "FIELDS", "vorticity", "open_run", "choose_frames", "FramePainter",
            "field_values", "colour_limits", "body_state", "picture_extent", "default_out_dir", "particle_operators",
-           "undisturbed", "RELATIVE"]
+           "undisturbed", "RELATIVE", "plane_vorticity", "drawn_phase"]

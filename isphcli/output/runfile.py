@@ -20,9 +20,10 @@ from ..config.models import CaseConfig
 from ..record import RunRecord
 from .atomic import atomic_path
 
-from .series import PARTICLE_FIELDS, SERIES
+from .series import PARTICLE_FIELDS, SERIES, particle_fields
 
-# What a reader may rely on (docs/outputs.md, "Run file"); read_run_file checks these.
+# What a reader may rely on (docs/outputs.md, "Run file"); read_run_file checks these. A 3-D run file has
+# particle_z and particle_w besides (series.PARTICLE_FIELDS_3D).
 REQUIRED_VARIABLES = ("time", "body", *(name for name, s in SERIES.items() if s.required), "frame_time",
                       *PARTICLE_FIELDS, "particle_phase", "particle_body")
 REQUIRED_ATTRIBUTES = ("case", "config", "isph_version", "created", "status", "steps", "wall_time_s", "particles")
@@ -78,7 +79,8 @@ def build_dataset(record: RunRecord, config: CaseConfig):
     n_particle = record.particles
     n_time = complete_samples(record)
     keep_frames = config.output.particle_frames
-    n_frame = min(len(record.frame_time), *(len(getattr(record, n)) for n in PARTICLE_FIELDS)) if keep_frames else 0
+    fields = particle_fields(config.dimension)
+    n_frame = min(len(record.frame_time), *(len(getattr(record, n)) for n in fields)) if keep_frames else 0
 
     data_vars = {}
     for name in kept_series(record, n_time):
@@ -86,7 +88,7 @@ def build_dataset(record: RunRecord, config: CaseConfig):
         dims = ("time", "body") if spec.per_body else ("time",)
         data_vars[name] = (dims, _series(values, n_time, n_body if spec.per_body else None, spec.dtype),
                            {"units": spec.units, "long_name": spec.long_name})
-    for name, (units, long_name) in PARTICLE_FIELDS.items():
+    for name, (units, long_name) in fields.items():
         data_vars[name] = (("frame", "particle"), _series(getattr(record, name), n_frame, n_particle, np.float64),
                            {"units": units, "long_name": long_name})
     data_vars["particle_phase"] = (("particle",), np.asarray(record.particle_phase, dtype=np.int8),

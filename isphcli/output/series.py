@@ -80,5 +80,22 @@ PARTICLE_FIELDS: dict[str, tuple[str, str]] = {
     "particle_v": ("U", "particle y-velocity"),
     "particle_p": ("rho_f U^2", "particle pressure"),
 }
+# a 3-D run's snapshots (domain.depth set): the 2-D names with the same meaning, and z and the z-velocity
+PARTICLE_FIELDS_3D: dict[str, tuple[str, str]] = {
+    "particle_x": PARTICLE_FIELDS["particle_x"],
+    "particle_y": PARTICLE_FIELDS["particle_y"],
+    "particle_z": ("L", "particle z (3-D: the height above the bottom wall)"),
+    "particle_u": PARTICLE_FIELDS["particle_u"],
+    "particle_v": PARTICLE_FIELDS["particle_v"],
+    "particle_w": ("U", "particle z-velocity (3-D)"),
+    "particle_p": PARTICLE_FIELDS["particle_p"],
+}
 
-__all__ = ["Series", "SERIES", "BODY_SERIES", "TIME_SERIES", "PARTICLE_FIELDS"]
+
+def particle_fields(dimension: int) -> dict[str, tuple[str, str]]:
+    """The particle snapshot variables of a run of ``dimension`` (2 or 3), in the order a frame hands them."""
+    return PARTICLE_FIELDS_3D if dimension == 3 else PARTICLE_FIELDS
+
+
+__all__ = ["Series", "SERIES", "BODY_SERIES", "TIME_SERIES", "PARTICLE_FIELDS", "PARTICLE_FIELDS_3D",
+           "particle_fields"]

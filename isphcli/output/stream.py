@@ -32,7 +32,7 @@ from ..record import FrameSink, FrameSinkError, RunRecord
 from .atomic import _default_mode, atomic_path
 from .runfile import (BODY_ATTRS, FRAME_TIME_ATTRS, PARTICLE_BODY_ATTRS, PHASE_ATTRS, TIME_ATTRS, complete_samples,
                       kept_series, run_attributes)
-from .series import PARTICLE_FIELDS, SERIES
+from .series import SERIES, particle_fields
 
 PART_SUFFIX = ".part"
 PARTIAL = "partial"  # the status of a file still being written (or left by a killed run)
@@ -90,6 +90,7 @@ class _RunFile:
         self.series: list[str] | None = None  # the sample variables, made with the first sample
         self._comp = {"zlib": True, "complevel": 4, "shuffle": True} if config.output.compression else {}
         self._nb = len(record.body_names)
+        self.fields = particle_fields(config.dimension)  # the frames' variables: name -> (units, long name)
         with _no_chunk_cache():
             self.nc = netCDF4.Dataset(path, "w", format="NETCDF4")
             self._define(record)
@@ -107,7 +108,7 @@ class _RunFile:
         if self._nb:
             body[:] = np.array(record.body_names, dtype=object)
         self._float("frame_time", ("frame",), (SAMPLE_CHUNK,), FRAME_TIME_ATTRS)
-        for name, (units, long_name) in PARTICLE_FIELDS.items():
+        for name, (units, long_name) in self.fields.items():
             # one frame per chunk: a frame is written, and read by the renderer, as a whole
             self._float(name, ("frame", "particle"), (1, max(1, record.particles)),
                         {"units": units, "long_name": long_name, "coordinates": "frame_time"})
@@ -163,7 +164,7 @@ class _RunFile:
 
     def add_frame(self, t: float, fields) -> None:
         k = self.frames
-        for name, values in zip(PARTICLE_FIELDS, fields):
+        for name, values in zip(self.fields, fields, strict=True):
             self.nc[name][k, :] = values
         self.nc["frame_time"][k] = t  # last: a frame with its time is a whole frame
         self.frames = k + 1
@@ -171,7 +172,7 @@ class _RunFile:
     def copy_frames(self, source, n: int) -> None:
         """The first ``n`` frames of ``source`` (an open netCDF4 dataset), one at a time."""
         for k in range(n):
-            self.add_frame(float(source["frame_time"][k]), [source[name][k, :] for name in PARTICLE_FIELDS])
+            self.add_frame(float(source["frame_time"][k]), [source[name][k, :] for name in self.fields])
 
     def whole(self) -> bool:
         """Whether the file's dimensions are its whole samples and frames (a write cut short grows them)."""
@@ -254,7 +255,7 @@ class RunFileStream(FrameSink):
 
     def _holds(self, nc, record: RunRecord, n: int) -> bool:
         try:
-            if any(name not in nc.variables for name in ("frame_time", *PARTICLE_FIELDS)) \
+            if any(name not in nc.variables for name in ("frame_time", *particle_fields(self.config.dimension))) \
                     or len(nc.dimensions["particle"]) != record.particles:
                 return False
             times = np.asarray(nc["frame_time"][:], dtype=np.float64)
@@ -321,7 +322,7 @@ class RunFileStream(FrameSink):
             new.set_attributes(attrs)
             if n:
                 new.copy_frames(source, n)
-            kept = (record.particle_x, record.particle_y, record.particle_u, record.particle_v, record.particle_p)
+            kept = record.kept_frames()
             if self.config.output.particle_frames:
                 for k, fields in enumerate(zip(*kept)):  # frames of a record that kept them in memory
                     new.add_frame(float(record.frame_time[record.frames_streamed + k]), fields)
@@ -343,9 +344,9 @@ class RunFileStream(FrameSink):
             if source is not None and current is None:
                 source.close()
 
-    def frame(self, record, x, y, u, v, p) -> None:
+    def frame(self, record, *fields) -> None:
         try:
-            self._file.add_frame(float(record.frame_time[-1]), (x, y, u, v, p))
+            self._file.add_frame(float(record.frame_time[-1]), fields)
             self._flush(record)
         except _WRITE_ERRORS as exc:
             raise write_error(self.part, exc) from exc
@@ -412,7 +413,7 @@ class RunFileStream(FrameSink):
         try:
             n = min(self._file.frames if self._file is not None else 0,
                     len(source.dimensions["frame"]) if source is not None else 0, record.frames_streamed)
-            kept = (record.particle_x, record.particle_y, record.particle_u, record.particle_v, record.particle_p)
+            kept = record.kept_frames()
             with atomic_path(path, suffix=".nc.tmp") as tmp:
                 new = _RunFile(tmp, record, self.config)
                 try:

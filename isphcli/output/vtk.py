@@ -1,6 +1,7 @@
 """Particle snapshots of a run file as VTK: one ``.vtu`` per frame (meshio) and a ``.pvd`` collection.
 
-Points are the particles at z = 0, as vertex cells, with point data ``velocity`` (3 components, w = 0),
+Points are the particles, as vertex cells: at z = 0 for a 2-D run (``velocity`` with w = 0), at their x, y, z
+for a 3-D one (the run file's ``particle_z``, ``particle_w``). Point data: ``velocity`` (3 components),
 ``pressure``, ``phase`` (0 fluid, 1 solid, 2 wall) and ``body`` (index into the run file's bodies, −1 for
 fluid and wall). The ``.pvd`` index (a small XML file; meshio does not write it) lists every frame with
 its time, for ParaView. Every file is written under a temporary name and renamed when complete.
@@ -41,15 +42,15 @@ def export_vtk(run_path: str | os.PathLike, out_dir: str | os.PathLike) -> tuple
         n = phase.shape[0]
         cells = [("vertex", np.arange(n, dtype=np.int64).reshape(-1, 1))]
         times = np.asarray(ds["frame_time"].values, float)
+        three_d = "particle_z" in ds.variables
         written = []
         for k in range(n_frame):
-            x = ds["particle_x"].values[k]
-            y = ds["particle_y"].values[k]
-            points = np.column_stack([x, y, np.zeros(n)])
-            velocity = np.column_stack([ds["particle_u"].values[k], ds["particle_v"].values[k], np.zeros(n)])
+            one = lambda name: np.asarray(ds[name][k].values, float)  # one frame read, not the whole array  # noqa: E731
+            z, w = (one("particle_z"), one("particle_w")) if three_d else (np.zeros(n), np.zeros(n))
+            points = np.column_stack([one("particle_x"), one("particle_y"), z])
+            velocity = np.column_stack([one("particle_u"), one("particle_v"), w])
             mesh = meshio.Mesh(points, cells, point_data={
-                "velocity": velocity, "pressure": np.asarray(ds["particle_p"].values[k], float),
-                "phase": phase, "body": body})
+                "velocity": velocity, "pressure": one("particle_p"), "phase": phase, "body": body})
             path = out_dir / f"{stem}_{k:04d}.vtu"
             with atomic_path(path, suffix=".vtu") as tmp:
                 meshio.write(tmp, mesh, file_format="vtu")

@@ -73,8 +73,6 @@ def test_a_2d_case_is_unchanged_and_refuses_the_3d_keys():
     ("contact.model", "lubrication", "allowed: none"),
     ("contact.no_overlap", True, "allowed: false"),
     ("bodies.0.motion", "fixed", "allowed: free"),
-    ("output.particle_frames", True, "allowed: false"),
-    ("time.frame_interval", 1.0, "allowed: null"),
     ("numerics.viscous_form", "stress", "'laplacian' only"),
     ("numerics.viscous_preconditioner", "stiff_block", "'diagonal' and 'amg'"),
     ("numerics.pressure_projection", "incremental", "'total'"),
@@ -97,3 +95,8 @@ def test_no_side_of_the_3d_box_must_be_a_whole_number_of_particles():
     # 2-D refuses a width that is no whole number of Δx; the 3-D lattice rounds each side (cases/space3d.py)
     config = _tencate(**{"numerics.resolution": 8})
     assert config.domain.width * 8 == pytest.approx(53.333, abs=1e-3)
+
+
+def test_a_3d_case_takes_particle_frames():
+    config = _tencate(**{"output.particle_frames": True, "time.frame_interval": 1.0})
+    assert config.dimension == 3 and config.output.particle_frames and config.time.frame_interval == 1.0
