@@ -160,9 +160,11 @@ def test_read_run_file_names_the_file_when_it_is_not_a_run_file(tmp_path, config
 def test_the_series_table_and_the_record_name_the_same_series():
     import dataclasses
 
-    from isphcli.output.series import PARTICLE_FIELDS, SERIES
+    from isphcli.output.series import PARTICLE_FIELDS, PARTICLE_FIELDS_3D, SERIES
 
     from isphcli.record import RunRecord
 
     lists = {f.name for f in dataclasses.fields(RunRecord) if f.default_factory is list}
-    assert lists == {"time", "frame_time", *SERIES, *PARTICLE_FIELDS}
+    assert lists == {"time", "frame_time", *SERIES, *PARTICLE_FIELDS, *PARTICLE_FIELDS_3D}
+    assert RunRecord([], np.zeros(0), np.zeros(0)).frame_fields == tuple(PARTICLE_FIELDS)
+    assert RunRecord([], np.zeros(0), np.zeros(0), attrs={"dimension": 3}).frame_fields == tuple(PARTICLE_FIELDS_3D)
