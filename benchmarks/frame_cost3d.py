@@ -8,7 +8,8 @@ The run is streamed to a run file (``output.stream.RunFileStream``, as ``isph ru
 timed around each frame (the seven particle fields appended and the file flushed) and whose ``.part`` file is
 measured after each frame: the growth from one frame to the next is the frame's size on disk (the body samples
 between two frames, some hundred bytes, included). A step's time is the run's wall time less the compile
-time (first step less second) and the frames' write time, per step.
+time (first step less second) and the frames' write time, per step. Both are given in wall time and in the
+process's CPU time (``time.process_time``), which a machine shared with other work inflates less.
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ sys.path.insert(0, str(ROOT))
 
 from isphcli.config.loading import config_from_mapping  # noqa: E402
 from isphcli.output.stream import RunFileStream  # noqa: E402
-from isphcli.simulation import run_simulation  # noqa: E402
+from isphcli.simulation import build_setup, run_simulation  # noqa: E402
 
 
 class TimedStream(RunFileStream):
@@ -38,12 +39,14 @@ class TimedStream(RunFileStream):
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
         self.frame_s: list[float] = []
+        self.frame_cpu_s: list[float] = []
         self.size_after: list[int] = []
 
     def frame(self, record, *fields) -> None:
-        started = time.perf_counter()
+        started, started_cpu = time.perf_counter(), time.process_time()
         super().frame(record, *fields)
         self.frame_s.append(time.perf_counter() - started)
+        self.frame_cpu_s.append(time.process_time() - started_cpu)
         self.size_after.append(os.path.getsize(self.part))
 
 
@@ -67,13 +70,18 @@ def main(argv=None) -> dict:
     with tempfile.TemporaryDirectory() as where:
         path = Path(where) / "run.nc"
         sink = TimedStream(path, config)
-        record = run_simulation(config, sink=sink)
+        setup = build_setup(config)
+        cpu0 = time.process_time()
+        record = run_simulation(config, sink=sink, setup=setup)
+        run_cpu_s = time.process_time() - cpu0
         sink.finish(record)
         final_size = path.stat().st_size
     n, frames = record.particles, len(sink.frame_s)
     growth = np.diff(sink.size_after)
     frame_s = np.asarray(sink.frame_s)
+    frame_cpu_s = np.asarray(sink.frame_cpu_s)
     step_s = (record.wall_time_s - record.compile_time_s - frame_s.sum()) / record.steps
+    step_cpu_s = (run_cpu_s - record.compile_time_s - frame_cpu_s.sum()) / record.steps
     out = {
         "config": args.config, "particles": n, "steps": record.steps, "frames": frames,
         "compression": not args.no_compression, "status": record.status,
@@ -85,6 +93,9 @@ def main(argv=None) -> dict:
         "frame_write_ms_median": float(1e3 * np.median(frame_s)),
         "step_ms": float(1e3 * step_s),
         "frame_over_step": float(np.median(frame_s) / step_s),
+        "frame_write_cpu_ms_median": float(1e3 * np.median(frame_cpu_s)),
+        "step_cpu_ms": float(1e3 * step_cpu_s),
+        "frame_over_step_cpu": float(np.median(frame_cpu_s) / step_cpu_s),
     }
     if args.json:
         print(json.dumps(out, indent=2))

@@ -194,6 +194,7 @@ def field_values(view: RunView, frame: Frame, name: str, relative: str | None = 
     if name not in FIELDS:
         raise RenderError(f"{view.path}: --field: {name!r} is not a field; allowed values: {', '.join(FIELDS)}")
     if frame.drawn is not None:
+        check_3d(view, relative, False)
         return _slice_values(view, frame, name)
     if relative is not None:
         base = undisturbed(view, relative, frame.x, frame.y)
