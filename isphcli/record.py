@@ -59,6 +59,7 @@ class RunRecord:
     body_contact_fx: list[np.ndarray] = field(default_factory=list)  # near-contact force, apart from body_fx/fy
     body_contact_fy: list[np.ndarray] = field(default_factory=list)
     body_contact_torque: list[np.ndarray] = field(default_factory=list)
+    body_contact_fz: list[np.ndarray] = field(default_factory=list)  # 3-D
     body_gap: list[np.ndarray] = field(default_factory=list)  # smallest gap to another body since the last sample
     body_wall_gap: list[np.ndarray] = field(default_factory=list)  # smallest gap to a wall since the last sample
     # 3-D only (a case with domain.depth): z, the third components of the vectors, and the gap to the bottom

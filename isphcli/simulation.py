@@ -42,7 +42,8 @@ def make_solver(config: CaseConfig, setup: Setup | Setup3):
         return StepSolver(config, setup)
     ph = config.physics
     solver = StepSolver3(setup, ph.reynolds, ph.density_ratio, gravity=ph.gravity,
-                         reduced_gravity=ph.gravity_form is GravityForm.reduced, numerics=config.numerics)
+                         reduced_gravity=ph.gravity_form is GravityForm.reduced, numerics=config.numerics,
+                         contact=config.contact)
     solver.bodies.names[:] = [b.name for b in config.bodies]
     return solver
 
@@ -115,7 +116,8 @@ def _sample(record: RunRecord, solver: StepSolver | StepSolver3, t: float, dt: f
 
 def _sample3(record: RunRecord, solver: StepSolver3, t: float, dt: float) -> None:
     """A 3-D sample: the 2-D series with the same meaning (x, y, u, v; ω and the torque about z; θ NaN, a 3-D
-    orientation has no single angle) and the 3-D ones (z, w, the vectors' components, the gap to the bottom)."""
+    orientation has no single angle) and the 3-D ones (z, w, the vectors' components, the gap to the bottom), with
+    the near-contact force and the smallest wall gap since the previous sample."""
     B, R = solver.bodies, solver.rigid
     record.time.append(t)
     for names, values in ((("body_x", "body_y", "body_z"), B.ref), (("body_u", "body_v", "body_w"), B.velocity),
@@ -128,6 +130,13 @@ def _sample3(record: RunRecord, solver: StepSolver3, t: float, dt: float) -> Non
     record.body_torque.append(R.body_torque[:, 2].copy())
     record.body_theta.append(np.full(B.count, np.nan))
     record.body_bottom_gap.append(B.ref[:, 2] - B.radius)
+    C = solver.contact
+    for axis, name in enumerate(("body_contact_fx", "body_contact_fy", "body_contact_fz")):
+        getattr(record, name).append(C.contact_force[:, axis].copy())
+    wall_gap = C.window_minima()
+    record.body_wall_gap.append(np.where(np.isfinite(wall_gap), wall_gap, np.nan))
+    C.start_window()
+    record.contact_steps.append(int(C.contact_steps[0]))
     record.dt.append(dt)
     record.pressure_iterations.append(int(solver.projection.iterations))
     record.pressure_residual.append(float(solver.projection.residual))

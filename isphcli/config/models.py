@@ -601,11 +601,6 @@ def dimension_problem(config: "CaseConfig") -> str | None:
             return f"{key}: {value:g}: the 3-D case has no moving walls; allowed: 0"
     if config.initial_flow.kind is not InitialFlowKind.rest:
         return f"initial_flow.kind: '{config.initial_flow.kind.value}': the 3-D case starts at rest; allowed: rest"
-    if config.contact.model is not ContactModel.none:
-        return (f"contact.model: '{config.contact.model.value}': the 3-D step has no near-contact model; "
-                "allowed: none")
-    if config.contact.no_overlap:
-        return "contact.no_overlap: true: the 3-D step has no no-overlap constraint; allowed: false"
     if len(config.bodies) > 1:
         return f"bodies: {len(config.bodies)} bodies: the 3-D case takes one sphere or none"
     for k, body in enumerate(config.bodies):

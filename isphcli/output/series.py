@@ -37,6 +37,8 @@ SERIES: dict[str, Series] = {
     "body_contact_fy": Series(True, F8, "rho_f U^2 L", "near-contact force on the body, y", False),
     "body_contact_torque": Series(True, F8, "rho_f U^2 L^2", "torque of the near-contact force about the body's centre",
                                   False),
+    "body_contact_fz": Series(True, F8, "rho_f U^2 L", "near-contact force on the body, z (3-D; against the walls)",
+                              False),
     "body_gap": Series(True, F8, "L", "smallest surface gap to another body since the previous sample (NaN: one body)",
                        False),
     "body_wall_gap": Series(True, F8, "L", "smallest surface gap to a wall since the previous sample (NaN: no walls)",

@@ -70,8 +70,6 @@ def test_a_2d_case_is_unchanged_and_refuses_the_3d_keys():
     ("domain.periodic_x", True, "allowed: false"),
     ("physics.wall_velocity_top", 1.0, "allowed: 0"),
     ("initial_flow.kind", "uniform", "allowed: rest"),
-    ("contact.model", "lubrication", "allowed: none"),
-    ("contact.no_overlap", True, "allowed: false"),
     ("bodies.0.motion", "fixed", "allowed: free"),
     ("output.particle_frames", True, "allowed: false"),
     ("time.frame_interval", 1.0, "allowed: null"),
@@ -84,6 +82,19 @@ def test_a_2d_case_is_unchanged_and_refuses_the_3d_keys():
 def test_a_3d_case_refuses_what_it_lacks_by_name(key, value, allowed):
     text = _refused(_tencate, **{key: value})
     assert key in text and allowed in text, text
+
+
+def test_a_3d_case_takes_the_contact_models_and_the_no_overlap_constraint():
+    """Against the six walls (docs/space3d.md, Near contact); the lengths resolved from Δx as in 2-D."""
+    from isphcli.simulation import build_setup, make_solver
+    from isphcli.step.settings import CONTACT_LUBRICATION
+
+    config = _tencate(**{"contact.model": "lubrication", "contact.no_overlap": True})
+    settings = make_solver(config, build_setup(config)).settings
+    assert settings.contact_model == CONTACT_LUBRICATION
+    assert settings.lubrication_cutoff == config.numerics.dx == 0.25
+    assert settings.no_overlap_gap == settings.lubrication_min_gap == 0.01 * 0.25
+    assert _tencate(**{"contact.model": "repulsion", "contact.particle_stiffness": 1.0}).contact.wall_stiffness == 2.0
 
 
 def test_the_sphere_must_clear_the_walls_and_be_resolved():

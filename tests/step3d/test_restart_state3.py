@@ -8,6 +8,7 @@ from __future__ import annotations
 from types import SimpleNamespace
 
 import numpy as np
+import pytest
 
 from isphcli.output import checkpoint as ckpt
 from isphcli.simulation import build_setup
@@ -16,6 +17,7 @@ from isphcli.step.space3d import StepSolver3
 from tests.validation.runner import load
 
 from .helpers import sphere_solver
+from .test_near_contact3 import dropped_sphere
 
 # overwritten in every step (or time-step choice) before they are read, by stage
 WORK_ARRAYS = {
@@ -25,7 +27,7 @@ WORK_ARRAYS = {
     "viscous": {"us", "vs", "ws", "visc_x", "visc_y", "visc_z", "rhs_u", "rhs_v", "rhs_w", "band_omega"},
     "projection": {"div", "rhs", "gpx", "gpy", "gpz", "psi_star", "rho_star", "kappa"},
     "rigid": {"body_force", "body_torque", "new_velocity", "new_omega", "omega_mean"},
-    "contact": set(),
+    "contact": {"wall_gaps", "end_wall_gaps", "contact_force"},
 }
 
 
@@ -52,18 +54,20 @@ def test_set_up_arrays_are_rebuilt_identically():
         assert np.array_equal(getattr(stage, name), getattr(b.stage_arrays("SETUP")[name], name)), name
 
 
-def test_a_restored_solver_continues_bitwise():
-    """Four steps, the restart state and the linear solvers' state copied into a fresh solver, then three more
-    steps of each: every array of the restart state is bitwise equal."""
-    run = _solver()
-    for _ in range(4):
+@pytest.mark.parametrize("make, steps", [(_solver, 4), (dropped_sphere, 10)], ids=["free", "landing"])
+def test_a_restored_solver_continues_bitwise(make, steps):
+    """``steps`` steps, the restart state and the linear solvers' state copied into a fresh solver, then three
+    more steps of each: every array of the restart state is bitwise equal. 'landing': a sphere near the bottom
+    with lubrication, wall repulsion and the no-overlap constraint, restarted as the contact acts."""
+    run = make()
+    for _ in range(steps):
         run.advance(run.time_step())
     stored = SimpleNamespace(
         arrays={k: np.array(v) for k, v in run.restart_state().items()},
         scalars={"solver": run.statistics(), "nl": {"builds": run.nl.builds}},
         solver_state={name: s.checkpoint_state() for name, s in run.linear_solvers().items()},
         loop=SimpleNamespace(timer_totals={}))
-    restored = _solver()
+    restored = make()
     ckpt.restore_solver(restored, stored)
     for _ in range(3):
         for solver in (run, restored):
@@ -73,6 +77,8 @@ def test_a_restored_solver_continues_bitwise():
     for key in a:
         assert np.array_equal(a[key], b[key]), key
     assert np.any(run.bodies.velocity != 0.0)
+    if make is dropped_sphere:
+        assert 0 < stored.arrays["solver.contact_steps"][0] < run.contact.contact_steps[0]
 
 
 def test_the_3d_step_runs_the_2d_steps_phases_in_the_same_order():

@@ -9,11 +9,12 @@ import math
 from dataclasses import dataclass
 
 from ...cases.space3d import Setup3
-from ...config.models import (BodyForceLimit, BodyMass, FluidMass, LaplacianNormalisation, Numerics,
+from ...config.models import (BodyForceLimit, BodyMass, Contact, FluidMass, LaplacianNormalisation, Numerics,
                               OperatorPositions, ProjectionWeights, Scheme, ViscousIntegration, missing_in_3d)
 from ...sph import properties
 from ...sph.space3d.kernels import QUINTIC_SUPPORT
 from ...sph.space3d.operators import eta_squared
+from ..settings import CONTACT_MODELS
 
 # the numerics the 3-D step defaults to where the 2-D default is an option it does not have: the Laplacian form
 # (the stress and body-relative matrices do not exist in 3-D) and the diagonal preconditioner (the stiff-block
@@ -66,13 +67,23 @@ class StepSettings3:
     beta_max: float
     max_speed: float
     by_moment: bool
+    # near contact against the walls (docs/space3d.md, Near contact): the config's ``contact``, its lengths resolved
+    contact_model: int  # CONTACT_NONE, CONTACT_REPULSION or CONTACT_LUBRICATION
+    contact_range: float
+    wall_stiffness: float
+    lubrication_cutoff: float
+    lubrication_min_gap: float
+    no_overlap_gap: float  # the gap keep_apart keeps; 0: off
 
     @classmethod
     def build(cls, setup: Setup3, numerics: Numerics, reynolds: float, density_ratio: float,
-              gravity=(0.0, 0.0, -1.0), reduced_gravity: bool = True) -> "StepSettings3":
-        """From the set-up (Δx and h are its own: ``numerics.resolution`` and ``h_ratio`` are not read) and the
-        config's numerics. The body-force limit's acceleration is 2-D's ``step_acceleration`` for a closed box:
-        'acting' |1 − 1/λ_ρ| |g| with the reduced form and a body, 0 with the reduced form and none, else |g|."""
+              gravity=(0.0, 0.0, -1.0), reduced_gravity: bool = True,
+              contact: Contact | None = None) -> "StepSettings3":
+        """From the set-up (Δx and h are its own: ``numerics.resolution`` and ``h_ratio`` are not read), the
+        config's numerics and its contact section (None: no contact model and no no-overlap constraint; the
+        lengths left unset default to 2-D's multiples of the set-up's Δx). The body-force limit's acceleration
+        is 2-D's ``step_acceleration`` for a closed box: 'acting' |1 − 1/λ_ρ| |g| with the reduced
+        form and a body, 0 with the reduced form and none, else |g|."""
         _refuse_unsupported(numerics)
         gx, gy, gz = (float(g) for g in gravity)
         g = math.sqrt(gx * gx + gy * gy + gz * gz)
@@ -81,6 +92,8 @@ class StepSettings3:
             g_step = g
         else:
             g_step = abs(1.0 - 1.0 / density_ratio) * g if has_body else 0.0
+        contact = Contact(model="none", no_overlap=False) if contact is None else contact
+        dx = setup.dx
         return cls(
             h=setup.h, dx=setup.dx, support=QUINTIC_SUPPORT * setup.h,
             neighbour_skin=numerics.neighbor_skin * setup.h, eta2=eta_squared(setup.h), reynolds=float(reynolds),
@@ -93,4 +106,12 @@ class StepSettings3:
             mass_weights=numerics.projection_weights is ProjectionWeights.mass, body_mass=numerics.body_mass,
             lattice_fluid_mass=numerics.fluid_mass is FluidMass.lattice, g_step=g_step,
             beta_max=numerics.wall_extrapolation_limit, max_speed=numerics.max_speed,
-            by_moment=numerics.laplacian_normalisation is LaplacianNormalisation.second_moment)
+            by_moment=numerics.laplacian_normalisation is LaplacianNormalisation.second_moment,
+            contact_model=CONTACT_MODELS[contact.model],
+            contact_range=1.5 * dx if contact.range is None else contact.range,
+            wall_stiffness=(2.0 * contact.particle_stiffness if contact.wall_stiffness is None
+                            else contact.wall_stiffness),
+            lubrication_cutoff=dx if contact.lubrication_cutoff is None else contact.lubrication_cutoff,
+            lubrication_min_gap=0.01 * dx if contact.lubrication_min_gap is None else contact.lubrication_min_gap,
+            no_overlap_gap=(0.01 * dx if contact.no_overlap_gap is None else contact.no_overlap_gap)
+            if contact.no_overlap else 0.0)

@@ -1,7 +1,7 @@
 """One 3-D ISPH time step: the 2-D ``StepSolver``'s stages (``StageSequence.STAGES``) in their 3-D dimension,
 run by ``advance`` in the same order (Eqs. 18 to 26): shifting at rⁿ (Eq. 20) and the predicted positions
 (Eq. 19), the fields there (Eqs. 6, 17, 7, 8, 23), the viscous predictor (Eq. 21), the pressure projection
-(Eqs. 22 to 25), the rigid update (Eqs. 9 to 12), near contact (none in 3-D), the positions (Eq. 26) and the
+(Eqs. 22 to 25), the rigid update (Eqs. 9 to 12) with near contact against the walls, the positions (Eq. 26) and the
 checks. The only allocations in a step are the sparse-matrix wrappers, the Krylov solvers' vectors and a few
 per-body temporaries (docs/space3d.md, The 3-D time step)."""
 
@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...cases.space3d import Setup3
-from ...config.models import Numerics
+from ...config.models import Contact, Numerics
 from ...particles import FLUID, WALL
 from ...solvers.base import Scratch
 from ...sph.space3d import integration as integ3
@@ -31,15 +31,16 @@ from .viscous import ViscousPredictor3
 
 class StepSolver3(StageSequence):
     """The stages of one 3-D step, composed in the order of ``STAGES``: a closed box (``cases.space3d.Setup3``)
-    with free spheres, ρ_f = μ_f = 1, lengths in the sphere's diameter."""
+    with free spheres, ρ_f = μ_f = 1, lengths in the sphere's diameter; ``contact`` the config's near-contact
+    section (None: no contact model and no no-overlap constraint)."""
 
     def __init__(self, setup: Setup3, reynolds: float, density_ratio: float = 1.0, gravity=(0.0, 0.0, -1.0),
-                 reduced_gravity: bool = True, numerics: Numerics | None = None):
+                 reduced_gravity: bool = True, numerics: Numerics | None = None, contact: Contact | None = None):
         limit_blas_threads()
         numerics = default_numerics() if numerics is None else numerics
         self.numerics = numerics
         self.settings = settings = StepSettings3.build(setup, numerics, reynolds, density_ratio, gravity,
-                                                       reduced_gravity)
+                                                       reduced_gravity, contact)
         self.setup = setup
         self.particles, self.bodies = from_setup(setup, density_ratio)
         self.box = setup.box.as_tuple()
@@ -97,9 +98,11 @@ class StepSolver3(StageSequence):
         T.start("rigid")
         if B.count:
             self.rigid.force_and_torque(px, py, pz, ref, V.u_old, V.v_old, V.w_old, dt)
-            self.contact.repel(dt)
+            touching = self.contact.repel(dt, P.u, P.v, P.w)
             self.rigid.project(px, py, pz, ref, self.projection.rho_star)
-            self.contact.constrain(dt)
+            touching |= self.contact.constrain(dt, self.rigid.new_velocity)
+            if touching:
+                self.contact.contact_steps[0] += 1
         T.start("positions")
         X = self.positions
         integ3.final_positions(P.x, P.y, P.z, V.u_old, V.v_old, V.w_old, P.u, P.v, P.w, X.shift_x, X.shift_y,
