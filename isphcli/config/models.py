@@ -279,8 +279,8 @@ class Contact(_Strict):
         "near-contact model (docs/method.md, Near contact): 'none'; 'repulsion', the short-range repulsion of "
         "Glowinski et al. between body surfaces closer than `range` (against a wall: the body's mirror image); "
         "'lubrication', the same repulsion (to prevent overlap) plus the analytic lubrication force of two "
-        "cylinders, or a cylinder and a wall, for the part of the gap below `lubrication_cutoff` that the "
-        "particles do not resolve",
+        "cylinders, or a cylinder and a wall (in 3-D: a sphere and a wall), for the part of the gap below "
+        "`lubrication_cutoff` that the particles do not resolve",
     )
     range: float | None = _field(
         None, "surface gap ζ below which the repulsion acts; unset: 1.5 Δx (resolved when the config is read)", "L",

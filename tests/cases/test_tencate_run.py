@@ -54,6 +54,10 @@ def test_a_3d_run_writes_the_3d_series(tmp_path):
         assert z[0] == 1.8 and w[0] == 0.0
         assert np.all(np.diff(z) < 0) and np.all(w[1:] < 0)  # it sinks
         assert ds["body_bottom_gap"].values[:, 0] == pytest.approx(z - 0.5)
+        # the smallest wall gap over each sample's window: the top's (0.7 d at the release, nearer than the sides'
+        # 0.75) at the window's first step, the sphere's place at the previous sample
+        assert ds["body_wall_gap"].values[:, 0] == pytest.approx([0.7, *(2.5 - z[:-1])], abs=1e-12)
+        assert not np.any(ds["body_contact_fz"].values) and not np.any(ds["contact_steps"].values)  # no model
         # the 2-D names keep their meaning: x, y and their velocities; ω and the torque about z; no single angle
         assert ds["body_omega"].values == pytest.approx(ds["body_omega_z"].values)
         assert np.all(np.isnan(ds["body_theta"].values))

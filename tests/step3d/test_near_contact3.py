@@ -55,10 +55,12 @@ def test_the_repulsion_limits_the_step_only_near_a_wall():
 @pytest.mark.parametrize("contact", [LUBRICATION, Contact(model="none", no_overlap=True)],
                          ids=["lubrication", "none"])
 def test_a_heavy_sphere_lands_on_the_bottom_and_rests_there_without_overlap(contact):
-    """A sphere five times as dense as the fluid falls 0.3 d onto the bottom (at 0.35 U after ~20 steps): its gap,
-    sampled after every step, never goes below the no-overlap gap (to round-off), the run reaches its 60th
-    step, and the sphere rests on the bottom at that gap (|U| at round-off: the constraint stops the
-    approach and nothing lifts it)."""
+    """A sphere five times as dense as the fluid falls 0.3 d onto the bottom (at up to 0.38 U with lubrication,
+    0.45 U without, landing at step 17 and 16): its gap, sampled after every step, never goes below the
+    no-overlap gap (to round-off), the run reaches its 60th step, and the sphere rests on the bottom at that
+    gap (|U| at round-off: the constraint stops the approach and nothing lifts it). At rest the contact force
+    balances the fluid's and the body force's, to the difference between the rigid projection's weights 1/ψ
+    and the masses that the force diagnostic sums (measured 0.09 %)."""
     solver = dropped_sphere(contact)
     floor = solver.settings.no_overlap_gap
     assert floor == pytest.approx(0.01 * 0.25)
@@ -71,4 +73,5 @@ def test_a_heavy_sphere_lands_on_the_bottom_and_rests_there_without_overlap(cont
     assert min(speeds) < -0.2  # it did fall
     assert gaps[-1] == pytest.approx(floor, abs=1e-12) and abs(speeds[-1]) < 1e-12
     assert solver.contact.contact_steps[0] > 30
-    assert solver.contact.contact_force[0, 2] > 0.0  # resting, the wall holds the sphere up
+    support, load = solver.contact.contact_force[0, 2], solver.rigid.body_force[0, 2]
+    assert support > 0.0 and abs(support + load) < 0.01 * abs(load)
