@@ -2,9 +2,10 @@
 # d = 15 mm, rho_s = 1120 kg/m3, released at rest with its centre 127.5 mm above the bottom of a closed
 # 100 x 100 x 160 mm box, in a fluid of rho_f = 970 kg/m3 and mu_f = 0.373 Pa s, g = 9.81 m/s2.
 # Scaled with L = d and U = sqrt(g d) = 0.38360 m/s (docs/cases.md, ten Cate): Re = rho_f U d / mu_f,
-# density ratio rho_s / rho_f, gravity 1 along -z, the time unit sqrt(d/g) = 0.039103 s; t = 84 is
-# 3.28 s, when the measured gap to the bottom falls to 1 d: the 3-D step has no contact model, and a
-# sphere that reaches the wall ends the run (failed: particles leave through the wall).
+# density ratio rho_s / rho_f, gravity 1 along -z, the time unit sqrt(d/g) = 0.039103 s; t = 128 is
+# 5.01 s, past the measured gap curve's last point (4.12 s): the sphere lands on the bottom, where the
+# lubrication force of the unresolved film and the no-overlap constraint (the default) stop it
+# (docs/space3d.md, Near contact).
 case: tencate
 title: ten Cate E1, d/dx = 8
 physics:
@@ -21,7 +22,7 @@ bodies:
     diameter: 1.0
     center: [3.3333333333333335, 3.3333333333333335, 8.5]
 contact:
-  no_overlap: false
+  model: lubrication
 numerics:
   scheme: WHM
   viscosity_ratio: 100
@@ -31,7 +32,7 @@ numerics:
   viscous_preconditioner: diagonal
   body_mass: geometric
 time:
-  end: 84
+  end: 128
   interval: 0.5
 output:
   particle_frames: false
