@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 from numba import njit
 
 from .base import FieldByFieldSolver, Scratch
@@ -98,22 +99,67 @@ def lean_spectral_radius(A, tol=0.01, maxiter=15, restart=5):
     return A.rho
 
 
+@njit(cache=True)
+def scaled_rows(data, indptr, row_scale, factor):
+    """The data of diag(row_scale) M scaled by ``factor``, each entry rounded as pyamg's ``scale_rows`` and a
+    following in-place product round it: (m_ij s_i) · factor."""
+    out = np.empty(data.shape[0])
+    for i in range(indptr.shape[0] - 1):
+        for k in range(indptr[i], indptr[i + 1]):
+            out[k] = data[k] * row_scale[i] * factor
+    return out
+
+
+@njit(cache=True)
+def scaled_rows_matvec(data, indices, indptr, row_scale, x, out):
+    """out = diag(row_scale) M x with each entry scaled on the fly, bitwise scipy's product of the scaled copy
+    (each entry m_ij s_i rounded, then summed in row order from zero)."""
+    for i in range(indptr.shape[0] - 1):
+        s = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            s += (data[k] * row_scale[i]) * x[indices[k]]
+        out[i] = s
+
+
+class RowScaledOperator(spla.LinearOperator):
+    """D⁻¹S as a linear operator on S's arrays (no scaled copy): what ``lean_spectral_radius`` iterates on."""
+
+    def __init__(self, S: sp.csr_matrix, row_scale: np.ndarray):
+        super().__init__(np.float64, S.shape)
+        self.S, self.row_scale = S, row_scale
+
+    def _matvec(self, x: np.ndarray) -> np.ndarray:
+        out = np.empty(self.shape[0])
+        scaled_rows_matvec(self.S.data, self.S.indices, self.S.indptr, self.row_scale,
+                           np.ascontiguousarray(x, dtype=np.float64).ravel(), out)
+        return out
+
+
 def lean_jacobi_prolongation_smoother(S, T, C, B, omega=4.0 / 3.0, degree=1, filter_entries=False,
                                       weighting="diagonal"):
-    """pyamg's ``jacobi_prolongation_smoother`` for a CSR S with diagonal weighting and no filtering (what the
-    hierarchy uses), bitwise: P = (I − ω/ρ(D⁻¹S) D⁻¹S) T, with ρ from ``lean_spectral_radius`` and D⁻¹S scaled by
-    ω/ρ in place rather than into a second copy. Other options go to pyamg's own."""
+    """pyamg's ``jacobi_prolongation_smoother`` for a CSR float64 S with diagonal weighting and no filtering (what
+    the hierarchy uses), bitwise: P = (I − ω/ρ(D⁻¹S) D⁻¹S) T, with ρ from ``lean_spectral_radius`` iterating on
+    D⁻¹S without forming it, then ω/ρ D⁻¹S formed once on S's index arrays (pyamg forms a full copy of S before the
+    estimate and keeps it through P's product) and released before P's subtraction. Other options go to pyamg's
+    own."""
     import pyamg.aggregation.smooth as smooth
-    from pyamg.util.utils import get_diagonal, scale_rows
+    from pyamg.util.utils import get_diagonal
 
-    if filter_entries or weighting != "diagonal" or not (sp.issparse(S) and S.format == "csr"):
+    if (filter_entries or weighting != "diagonal" or not (sp.issparse(S) and S.format == "csr")
+            or S.dtype != np.float64):
         return smooth.jacobi_prolongation_smoother(S, T, C, B, omega=omega, degree=degree,
                                                    filter_entries=filter_entries, weighting=weighting)
-    D_inv_S = scale_rows(S, get_diagonal(S, inv=True), copy=True)
-    D_inv_S.data *= omega / lean_spectral_radius(D_inv_S)
+    inverse_diagonal = np.asarray(get_diagonal(S, inv=True), dtype=np.float64)
+    factor = omega / lean_spectral_radius(RowScaledOperator(S, inverse_diagonal))
+    D_inv_S = sp.csr_matrix((scaled_rows(S.data, S.indptr, inverse_diagonal, factor), S.indices, S.indptr),
+                            shape=S.shape)
     P = T
-    for _ in range(degree):
-        P = P - (D_inv_S @ P)
+    for k in range(degree):
+        smoothing = D_inv_S @ P
+        if k == degree - 1:
+            del D_inv_S
+        P = P - smoothing
+        del smoothing
     return P
 
 

@@ -65,8 +65,9 @@ def test_amg_set_up_leaves_the_matrix_s_arrays_as_they_were(filtered):
 
 
 def test_the_lean_prolongation_smoother_builds_pyamg_s_hierarchy_bitwise(monkeypatch):
-    """The set-up's Jacobi prolongation smoother without pyamg's stacked copy of the Krylov basis and second copy of
-    D⁻¹A (``lean_prolongation_smoothing``) builds bitwise the hierarchy of pyamg's own, whose V-cycle preconditions
+    """The set-up's Jacobi prolongation smoother without pyamg's stacked copy of the Krylov basis, with the spectral
+    estimate iterating on D⁻¹A unformed and D⁻¹A formed on A's index arrays (``lean_prolongation_smoothing``) builds
+    bitwise the hierarchy of pyamg's own, whose V-cycle preconditions
     a solve to its tolerance; pyamg's own smoother is back in place after the set-up."""
     import contextlib
 
