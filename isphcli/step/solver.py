@@ -40,6 +40,27 @@ def limit_blas_threads() -> None:
     threadpool_limits(1, user_api="blas")
 
 
+_GLIBC_M_MMAP_THRESHOLD = -3  # mallopt's parameter number in glibc's malloc.h
+_OWN_MAPPING_ABOVE = 1 << 17  # bytes: glibc's initial threshold, kept fixed
+
+
+def map_large_arrays() -> None:
+    """Serve each allocation above 128 KiB (an array of 16,384 float64) from a memory mapping of its own, so that
+    freeing it returns its memory to the system. glibc's malloc otherwise raises this threshold each time such a
+    mapping is freed, up to 32 MiB, and serves the arrays below it from its heap, where a freed transient (the AMG
+    set-up's, some the size of the matrix) stays resident until the heap's top is free: the peak resident memory of
+    a 3-D step was 280 B per particle higher, 11 % of what the step's own arrays hold (docs/space3d.md, Memory).
+    Nothing is done where the C library has no ``mallopt`` (not glibc)."""
+    import ctypes
+
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return
+    mallopt.argtypes = (ctypes.c_int, ctypes.c_int)
+    mallopt(_GLIBC_M_MMAP_THRESHOLD, _OWN_MAPPING_ABOVE)
+
+
 @dataclass(frozen=True)
 class StepSnapshot:
     """What a sample records of the step, copied: the bodies' hydrodynamic and contact forces, the smallest gaps
@@ -67,6 +88,7 @@ class StepSolver(StageSequence):
 
     def __init__(self, config: CaseConfig, setup: Setup):
         limit_blas_threads()
+        map_large_arrays()
         self.config = config
         self.settings = settings = StepSettings.from_config(config)
         self.particles = setup.particles

@@ -16,7 +16,7 @@ from ...particles import FLUID, WALL
 from ...solvers.base import Scratch
 from ...sph.space3d import integration as integ3
 from ..sequence import StageSequence
-from ..solver import limit_blas_threads
+from ..solver import limit_blas_threads, map_large_arrays
 from ..timer import PhaseTimer
 from .checks import check_stability
 from .fields import ParticleFields3, ParticleRoles3
@@ -36,6 +36,7 @@ class StepSolver3(StageSequence):
     def __init__(self, setup: Setup3, reynolds: float, density_ratio: float = 1.0, gravity=(0.0, 0.0, -1.0),
                  reduced_gravity: bool = True, numerics: Numerics | None = None):
         limit_blas_threads()
+        map_large_arrays()
         numerics = default_numerics() if numerics is None else numerics
         self.numerics = numerics
         self.settings = settings = StepSettings3.build(setup, numerics, reynolds, density_ratio, gravity,
