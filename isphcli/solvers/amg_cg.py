@@ -24,11 +24,8 @@ from .multigrid import VCycle, v_cycle
 
 
 @njit(cache=True)
-def filtered_matrix(data, indices, indptr, theta):
-    """Sparser copy of a symmetric matrix with non-positive off-diagonals, for building the AMG hierarchy:
-    off-diagonal a_ij is kept when |a_ij| ≥ θ √(m_i m_j), m_i the largest off-diagonal magnitude of row i
-    (a symmetric criterion), and a dropped entry is added to the diagonal so that row sums (zero for a
-    graph Laplacian) are preserved. The diagonal becomes the first entry of each row."""
+def _filtered_row_counts(data, indices, indptr, theta):
+    """Each row's largest off-diagonal magnitude and the running count of the entries ``filtered_matrix`` keeps."""
     n = indptr.shape[0] - 1
     rowmax = np.zeros(n)
     for i in range(n):
@@ -45,8 +42,12 @@ def filtered_matrix(data, indices, indptr, theta):
             if j != i and abs(data[k]) >= theta * math.sqrt(rowmax[i] * rowmax[j]):
                 c += 1
         counts[i + 1] = counts[i] + c
-    out_data = np.empty(counts[n])
-    out_indices = np.empty(counts[n], np.int32)
+    return rowmax, counts
+
+
+@njit(cache=True)
+def _fill_filtered(data, indices, indptr, theta, rowmax, counts, out_data, out_indices, out_indptr):
+    n = indptr.shape[0] - 1
     for i in range(n):
         w = counts[i]
         out_indices[w] = i
@@ -66,7 +67,29 @@ def filtered_matrix(data, indices, indptr, theta):
             else:
                 diag += data[k]
         out_data[counts[i]] = diag
-    return out_data, out_indices, counts.astype(np.int32)
+    for i in range(n + 1):
+        out_indptr[i] = counts[i]
+
+
+# room after the filtered matrix's arrays for the coarse levels' matrices, as a fraction of their length: the coarse
+# levels hold about an eighth of the finest level's entries (3-D SPH Laplacian); more costs address space only
+COARSE_ROOM = 1.0
+
+
+def filtered_matrix(data, indices, indptr, theta, room=0.0):
+    """Sparser copy of a symmetric matrix with non-positive off-diagonals, for building the AMG hierarchy:
+    off-diagonal a_ij is kept when |a_ij| ≥ θ √(m_i m_j), m_i the largest off-diagonal magnitude of row i
+    (a symmetric criterion), and a dropped entry is added to the diagonal so that row sums (zero for a
+    graph Laplacian) are preserved. The diagonal becomes the first entry of each row. Returns (data, indices
+    int32, indptr int32), each the start of a buffer ``room`` times longer again: allocated, not written, so
+    not resident until used (``multigrid.VCycle`` writes the coarse levels there)."""
+    rowmax, counts = _filtered_row_counts(data, indices, indptr, theta)
+    nnz, rows = int(counts[-1]), indptr.shape[0]
+    out_data = np.empty(nnz + int(room * nnz))
+    out_indices = np.empty(nnz + int(room * nnz), np.int32)
+    out_indptr = np.empty(rows + int(room * rows), np.int32)
+    _fill_filtered(data, indices, indptr, theta, rowmax, counts, out_data, out_indices, out_indptr)
+    return out_data[:nnz], out_indices[:nnz], out_indptr[:rows]
 
 
 _ROWS_PER_BLOCK = 4096  # rows of the Krylov basis stacked at a time for the restart vector (0.5 MB with 15 vectors)
@@ -163,18 +186,106 @@ def lean_jacobi_prolongation_smoother(S, T, C, B, omega=4.0 / 3.0, degree=1, fil
     return P
 
 
+# coarse rows of R A formed at a time in the Galerkin product (a 3-D aggregate has about 25 fine rows)
+_GALERKIN_ROWS_PER_BLOCK = 256
+
+
+def lean_galerkin_product(R, A, P):
+    """The Galerkin coarse operator R A P of a BSR R and P, bitwise pyamg's ``R @ A @ P``, formed a block of R's rows
+    at a time so that R A, the largest transient of the product, is never held whole: scipy forms each row of a
+    sparse product from that row of the left factor alone, in the same order, so the blocks' rows are the
+    product's rows."""
+    if not (sp.issparse(R) and R.format == "bsr" and sp.issparse(P) and P.format == "bsr"):
+        return R @ A @ P
+    block_rows, block_cols = R.blocksize
+    n_block_rows = R.shape[0] // block_rows
+    if n_block_rows <= _GALERKIN_ROWS_PER_BLOCK:
+        return R @ A @ P
+    pieces = []
+    for first in range(0, n_block_rows, _GALERKIN_ROWS_PER_BLOCK):
+        last = min(first + _GALERKIN_ROWS_PER_BLOCK, n_block_rows)
+        start, stop = int(R.indptr[first]), int(R.indptr[last])
+        rows = sp.bsr_array((R.data[start:stop], R.indices[start:stop], R.indptr[first:last + 1] - start),
+                            shape=((last - first) * block_rows, R.shape[1]), blocksize=R.blocksize)
+        pieces.append(rows @ A @ P)
+        del rows
+    index_dtype = np.result_type(*(piece.indices.dtype for piece in pieces))
+    offsets = np.cumsum([0] + [piece.indices.shape[0] for piece in pieces])
+    indptr = np.concatenate([pieces[0].indptr[:1].astype(index_dtype)]
+                            + [piece.indptr[1:].astype(index_dtype) + offsets[k] for k, piece in enumerate(pieces)])
+    indices = np.concatenate([piece.indices.astype(index_dtype) for piece in pieces])
+    data = np.concatenate([piece.data for piece in pieces])
+    shape = (R.shape[0], P.shape[1])
+    blocksize = pieces[0].blocksize
+    del pieces
+    return sp.bsr_array((data, indices, indptr), shape=shape, blocksize=blocksize)
+
+
+_PYAMG_EXTEND_HIERARCHY = None  # pyamg's own, for the options lean_extend_hierarchy leaves to it
+
+
+def lean_extend_hierarchy(levels, strength, aggregate, smooth, improve_candidates, diagonal_dominance=False,
+                          keep=True):
+    """pyamg's ``_extend_hierarchy`` (one more level of smoothed aggregation) for the options the hierarchy uses
+    (symmetric problem, predefined or symmetric strength, standard aggregation, Jacobi prolongation smoothing, no
+    kept intermediates), bitwise: the strength matrix, the aggregates and the tentative prolongator are released
+    before the Galerkin product, which is ``lean_galerkin_product``. Other options go to pyamg's own."""
+    import pyamg.aggregation.aggregation as aggregation
+    from pyamg.multilevel import MultilevelSolver
+    from pyamg.relaxation.utils import relaxation_as_linear_operator
+    from pyamg.strength import symmetric_strength_of_connection
+
+    def unpack(v):
+        return (v[0], v[1]) if isinstance(v, tuple) else (v, {})
+
+    depth = len(levels) - 1
+    A, B = levels[-1].A, levels[-1].B
+    strength_fn, strength_kw = unpack(strength[depth])
+    aggregate_fn, aggregate_kw = unpack(aggregate[depth])
+    smooth_fn, smooth_kw = unpack(smooth[depth])
+    improve_fn, improve_kw = unpack(improve_candidates[depth])
+    if (keep or diagonal_dominance or A.symmetry not in ("hermitian", "symmetric")
+            or strength_fn not in ("predefined", "symmetric") or aggregate_fn != "standard" or smooth_fn != "jacobi"):
+        return _PYAMG_EXTEND_HIERARCHY(levels, strength, aggregate, smooth, improve_candidates, diagonal_dominance,
+                                       keep)
+    C = symmetric_strength_of_connection(A, **strength_kw) if strength_fn == "symmetric" else strength_kw["C"].tocsr()
+    AggOp, _ = aggregation.standard_aggregation(C, **aggregate_kw)
+    if improve_fn is not None:
+        b = np.zeros((A.shape[0], 1), dtype=A.dtype)
+        B = relaxation_as_linear_operator((improve_fn, improve_kw), A, b) @ B
+        levels[-1].B = B
+    T, B = aggregation.fit_candidates(AggOp, B)
+    del AggOp
+    P = aggregation.jacobi_prolongation_smoother(A, T, C, B, **smooth_kw)
+    del T, C
+    symmetry = A.symmetry
+    R = P.T.conjugate() if symmetry == "hermitian" else P.T
+    levels[-1].P = P
+    levels[-1].R = R
+    levels.append(MultilevelSolver.Level())
+    A = lean_galerkin_product(R, A, P)
+    A.symmetry = symmetry
+    levels[-1].A = A
+    levels[-1].B = B
+
+
 @contextlib.contextmanager
 def lean_prolongation_smoothing():
-    """pyamg's smoothed aggregation with ``lean_jacobi_prolongation_smoother`` in place of its own (the same
-    hierarchy, bitwise, with a smaller transient), for the duration of the block."""
+    """pyamg's smoothed aggregation with ``lean_jacobi_prolongation_smoother`` in place of its own and
+    ``lean_extend_hierarchy`` in place of its ``_extend_hierarchy`` (the same hierarchy, bitwise, with smaller
+    transients), for the duration of the block."""
+    global _PYAMG_EXTEND_HIERARCHY
     import pyamg.aggregation.aggregation as aggregation
 
-    own = aggregation.jacobi_prolongation_smoother
+    own_smoother, own_extend = aggregation.jacobi_prolongation_smoother, aggregation._extend_hierarchy
+    _PYAMG_EXTEND_HIERARCHY = own_extend
     aggregation.jacobi_prolongation_smoother = lean_jacobi_prolongation_smoother
+    aggregation._extend_hierarchy = lean_extend_hierarchy
     try:
         yield
     finally:
-        aggregation.jacobi_prolongation_smoother = own
+        aggregation.jacobi_prolongation_smoother = own_smoother
+        aggregation._extend_hierarchy = own_extend
 
 
 @njit(cache=True)
@@ -268,12 +379,14 @@ class AmgCG(FieldByFieldSolver):
             # The hierarchy is built on a sparser copy of A (a quarter of its entries for the SPH
             # Laplacian at h = Δx): each V-cycle then costs a few matrix-vector products of A, and the
             # conjugate gradients on A itself keep the full accuracy.
-            fd, fi, fp = filtered_matrix(A.data, A.indices, A.indptr, self.filter_theta)
+            fd, fi, fp = filtered_matrix(A.data, A.indices, A.indptr, self.filter_theta, room=COARSE_ROOM)
             F = sp.csr_matrix((fd, fi, fp), shape=A.shape)
+            room = (fd, fi, fp)
         else:
             # a copy: pyamg and the V-cycle sort the hierarchy's matrices in place, and the step's matrices share
             # their index arrays with the pair cache (pairs.PairCache)
             F = A.copy()
+            room = None
         # The finest level's strength of connection is the matrix itself (sorted, as pyamg's own measure would
         # leave it): with θ = 0 the symmetric measure keeps every entry, so the aggregates are the same, and its
         # copy of the matrix, the largest transient of the set-up, is not made (docs/method.md, Memory).
@@ -292,7 +405,12 @@ class AmgCG(FieldByFieldSolver):
             # the prolongation smoother's spectral-radius estimate, done without pyamg's stacked copy of its
             # Krylov basis (docs/results.md, Speed and memory of the step)
             with lean_prolongation_smoothing():
-                return pyamg.smoothed_aggregation_solver(F, **kw)
+                hierarchy = pyamg.smoothed_aggregation_solver(F, **kw)
+            if room is not None:
+                # the V-cycle's flat copy of the levels' matrices extends the finest level's arrays in place rather
+                # than holding a second copy of them (multigrid.VCycle)
+                hierarchy.levels[0].room = room
+            return hierarchy
         finally:
             np.random.set_state(state)
 

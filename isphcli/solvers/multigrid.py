@@ -106,20 +106,50 @@ def v_cycle(hierarchy, work, rhs, out):
         out[i] = x[i]
 
 
-def _flatten(levels, name, column_offsets):
+def _extension(prefix: np.ndarray, room: np.ndarray | None, size: int, dtype) -> np.ndarray | None:
+    """The first ``size`` elements of ``room`` as ``dtype`` when ``prefix`` is the start of ``room`` (the same memory)
+    and ``room`` holds that many, else None."""
+    if room is None:
+        return None
+    owner = room
+    while isinstance(owner.base, np.ndarray):
+        owner = owner.base
+    if (owner.ndim != 1 or not owner.flags.c_contiguous or owner.dtype.itemsize != np.dtype(dtype).itemsize
+            or owner.size < size or prefix.__array_interface__["data"][0] != owner.__array_interface__["data"][0]
+            or not prefix.flags.c_contiguous):
+        return None
+    return owner.view(dtype)[:size]
+
+
+def _flatten(levels, name, column_offsets, room=None):
     """The CSR matrices ``level.<name>`` of the levels concatenated with global indices (uint32): data, indices
     (+ the block's column offset), indptr (+ the block's start in data), and each block's start in indptr. Each
     level's matrix (and its smoothers, which hold it) is released from the hierarchy once copied, so that the copy
-    holds at most one level twice: the hierarchy is consumed."""
+    holds at most one level twice: the hierarchy is consumed. ``room``: (data, indices, indptr) buffers whose starts
+    are the first level's arrays (``amg_cg.filtered_matrix``); the first level is then left where it is and the
+    others written after it, so that no level is held twice."""
     rows = sum(getattr(lvl, name).shape[0] + 1 for lvl in levels)
     nnz = sum(getattr(lvl, name).nnz for lvl in levels)
     if max(nnz, rows) >= 2 ** 32:
         raise ValueError("hierarchy too large for 32-bit indices")
     if not levels:
         return np.zeros(1), np.zeros(1, np.uint32), np.zeros(1, np.uint32), np.zeros(1, np.int64)
-    data = np.empty(nnz)
-    indices = np.empty(nnz, np.uint32)
-    indptr = np.empty(rows, np.uint32)
+    in_place = None
+    if room is not None and int(column_offsets[0]) == 0:
+        first = sp.csr_matrix(getattr(levels[0], name))
+        first.sort_indices()
+        in_place = (_extension(first.data, room[0], nnz, np.float64),
+                    _extension(first.indices, room[1], nnz, np.uint32),
+                    _extension(first.indptr, room[2], rows, np.uint32))
+        if any(a is None for a in in_place) or first.indices.dtype != np.int32 or first.indptr.dtype != np.int32:
+            in_place = None
+        del first
+    if in_place is not None:
+        data, indices, indptr = in_place
+    else:
+        data = np.empty(nnz)
+        indices = np.empty(nnz, np.uint32)
+        indptr = np.empty(rows, np.uint32)
     row0 = np.zeros(len(levels), np.int64)
     r = z = 0
     for k, lvl in enumerate(levels):
@@ -132,11 +162,12 @@ def _flatten(levels, name, column_offsets):
         if int(m.indices.max(initial=0)) + int(column_offsets[k]) >= 2 ** 32:
             raise ValueError("hierarchy too large for 32-bit indices")
         row0[k] = r
-        data[z:z + m.nnz] = m.data
-        indices[z:z + m.nnz] = m.indices
-        indices[z:z + m.nnz] += np.uint32(column_offsets[k])
-        indptr[r:r + m.shape[0] + 1] = m.indptr
-        indptr[r:r + m.shape[0] + 1] += np.uint32(z)
+        if not (k == 0 and in_place is not None):  # the first level's arrays are already the flat arrays' start
+            data[z:z + m.nnz] = m.data
+            indices[z:z + m.nnz] = m.indices
+            indices[z:z + m.nnz] += np.uint32(column_offsets[k])
+            indptr[r:r + m.shape[0] + 1] = m.indptr
+            indptr[r:r + m.shape[0] + 1] += np.uint32(z)
         r += m.shape[0] + 1
         z += m.nnz
         del m
@@ -158,7 +189,7 @@ class VCycle:
         fine = levels[:-1]
         self._r = _flatten(fine, "R", self.vec0[:len(fine)])
         self._p = _flatten(fine, "P", self.vec0[1:len(fine) + 1])
-        self._a = _flatten(fine, "A", self.vec0[:len(fine)])
+        self._a = _flatten(fine, "A", self.vec0[:len(fine)], getattr(levels[0], "room", None))
         total = int(self.sizes.sum())
         self._x = np.zeros(total)
         self._b = np.zeros(total)

@@ -35,7 +35,7 @@ def test_amg_cg_falls_back_to_the_full_matrix_when_the_filtered_hierarchy_fails(
     shuffle = rng.permutation(A.shape[0])
     unrelated = diagonal_first(A[shuffle][:, shuffle])
 
-    def shuffled(data, indices, indptr, theta):
+    def shuffled(data, indices, indptr, theta, room=0.0):
         return unrelated.data.copy(), unrelated.indices.copy(), unrelated.indptr.copy()
 
     monkeypatch.setattr(amg_cg, "filtered_matrix", shuffled)
