@@ -33,8 +33,9 @@ class ParticleRoles3:
         self.is_wall = particles.phase == WALL
         self.movable = particles.phase == FLUID
         self.dirichlet = self.is_wall.copy()
-        self.wall_axis = setup.wall_axis.copy()
-        self.wall_plane = setup.wall_plane.copy()
+        # constant: the set-up's own arrays rather than copies
+        self.wall_axis = setup.wall_axis
+        self.wall_plane = setup.wall_plane
         self.body_of = particles.body.astype(np.int64)
         for k in range(bodies.count):
             if not bodies.free[k]:

@@ -67,7 +67,8 @@ def from_setup(setup: Setup3, density_ratio: float) -> tuple[ParticleSet3, Bodie
     particles = ParticleSet3(
         x=setup.x.copy(), y=setup.y.copy(), z=setup.z.copy(), u=np.zeros(n), v=np.zeros(n), w=np.zeros(n),
         p=np.zeros(n), phase=setup.phase.copy(), body=setup.body.copy(), rest_density=rest_density,
-        offset_x=setup.offset_x.copy(), offset_y=setup.offset_y.copy(), offset_z=setup.offset_z.copy())
+        # the body-frame offsets never change: the set-up's own arrays rather than copies (24 B a particle)
+        offset_x=setup.offset_x, offset_y=setup.offset_y, offset_z=setup.offset_z)
     count = setup.ref.shape[0]
     starts = setup.body_start
     volume = np.array([float(np.sum(setup.volume[setup.body_particles[starts[k]:starts[k + 1]]]))
