@@ -72,8 +72,10 @@ def _fill_filtered(data, indices, indptr, theta, rowmax, counts, out_data, out_i
 
 
 # room after the filtered matrix's arrays for the coarse levels' matrices, as a fraction of their length: the coarse
-# levels hold about an eighth of the finest level's entries (3-D SPH Laplacian); more costs address space only
-COARSE_ROOM = 1.0
+# levels hold 11 % of the finest level's entries in 3-D (ten Cate, d/Δx = 4); a hierarchy that needs more is copied.
+# The room is allocated, not written, but the kernel may back it with huge pages in time (numpy asks for them on
+# large arrays): hence no more than this
+COARSE_ROOM = 0.25
 
 
 def filtered_matrix(data, indices, indptr, theta, room=0.0):

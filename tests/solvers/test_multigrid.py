@@ -35,6 +35,30 @@ def test_compiled_v_cycle_equals_pyamg_and_is_symmetric(n):
     assert np.array_equal(stored.apply(u, np.empty_like(u)), got)
 
 
+def test_the_flat_hierarchy_extends_the_filtered_matrix_in_place():
+    """The V-cycle's flat matrices begin with the filtered matrix's own arrays (``filtered_matrix`` leaves room after
+    them), so that the set-up holds the finest level once; the cycle is bitwise the one built from copies, and
+    pyamg's own cycle on the same hierarchy."""
+    A = graph_laplacian(60)  # four levels
+    solver = AmgCG("test", 1e-8, 500, singular=True)
+    hierarchy = solver.amg_hierarchy(A)
+    finest = hierarchy.levels[0].A
+    finest_arrays = (finest.data, finest.indices, finest.indptr)
+    u = np.random.default_rng(2).standard_normal(A.shape[0])
+    u -= u.mean()
+    expected = hierarchy.aspreconditioner(cycle="V") @ u
+    in_place = VCycle(hierarchy)
+    assert all(np.shares_memory(flat, own) for flat, own in zip(in_place.arrays()[0][:3], finest_arrays))
+    copies = solver.amg_hierarchy(A)
+    del copies.levels[0].room
+    copied = VCycle(copies)
+    assert not any(np.shares_memory(flat, own) for flat, own in zip(copied.arrays()[0][:3], finest_arrays))
+    kept, reference = in_place.state_arrays(), copied.state_arrays()
+    assert kept.keys() == reference.keys() and all(np.array_equal(kept[k], reference[k]) for k in kept)
+    got = in_place.apply(u, np.empty_like(u))
+    assert np.linalg.norm(got - expected) <= 1e-13 * np.linalg.norm(expected)
+
+
 def test_pressure_solve_with_the_compiled_cycle_converges_like_pyamg():
     A = pyamg.gallery.poisson((80, 80), format="csr")
     b = np.random.default_rng(1).standard_normal(A.shape[0])
