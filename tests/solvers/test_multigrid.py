@@ -5,6 +5,7 @@ import pyamg
 import pytest
 import scipy.sparse as sp
 
+from isphcli.solvers import amg_cg
 from isphcli.solvers.amg_cg import AmgCG, filtered_matrix
 from isphcli.solvers.multigrid import VCycle
 
@@ -35,24 +36,33 @@ def test_compiled_v_cycle_equals_pyamg_and_is_symmetric(n):
     assert np.array_equal(stored.apply(u, np.empty_like(u)), got)
 
 
-def test_the_flat_hierarchy_extends_the_filtered_matrix_in_place():
-    """The V-cycle's flat matrices begin with the filtered matrix's own arrays (``filtered_matrix`` leaves room after
-    them), so that the set-up holds the finest level once; the cycle is bitwise the one built from copies, and
-    pyamg's own cycle on the same hierarchy."""
+def test_the_flat_hierarchy_extends_the_filtered_matrix_in_place(monkeypatch):
+    """The V-cycle's flat matrices begin with the filtered matrix's own arrays when ``filtered_matrix`` leaves room
+    enough after them for the coarse levels, so that the set-up holds the finest level once; the cycle is bitwise
+    the one built from copies, and pyamg's own cycle on the same hierarchy. A 5-point Laplacian's coarse levels hold
+    more than the default room (a quarter; 11 % in 3-D): its cycle is then built from copies, the same."""
     A = graph_laplacian(60)  # four levels
     solver = AmgCG("test", 1e-8, 500, singular=True)
-    hierarchy = solver.amg_hierarchy(A)
-    finest = hierarchy.levels[0].A
-    finest_arrays = (finest.data, finest.indices, finest.indptr)
     u = np.random.default_rng(2).standard_normal(A.shape[0])
     u -= u.mean()
-    expected = hierarchy.aspreconditioner(cycle="V") @ u
-    in_place = VCycle(hierarchy)
-    assert all(np.shares_memory(flat, own) for flat, own in zip(in_place.arrays()[0][:3], finest_arrays))
-    copies = solver.amg_hierarchy(A)
-    del copies.levels[0].room
-    copied = VCycle(copies)
-    assert not any(np.shares_memory(flat, own) for flat, own in zip(copied.arrays()[0][:3], finest_arrays))
+
+    def cycle(room=None):
+        if room is not None:
+            monkeypatch.setattr(amg_cg, "COARSE_ROOM", room)
+        hierarchy = solver.amg_hierarchy(A)
+        monkeypatch.undo()
+        finest = hierarchy.levels[0].A
+        finest_arrays = (finest.data, finest.indices, finest.indptr)
+        coarse_share = sum(lvl.A.nnz for lvl in hierarchy.levels[1:-1]) / finest.nnz
+        expected = hierarchy.aspreconditioner(cycle="V") @ u
+        built = VCycle(hierarchy)
+        shared = [np.shares_memory(flat, own) for flat, own in zip(built.arrays()[0][:3], finest_arrays)]
+        return built, shared, coarse_share, expected
+
+    in_place, shared, coarse_share, expected = cycle(room=1.0)
+    assert all(shared) and amg_cg.COARSE_ROOM < coarse_share < 1.0
+    copied, shared, _, _ = cycle()
+    assert not any(shared)
     kept, reference = in_place.state_arrays(), copied.state_arrays()
     assert kept.keys() == reference.keys() and all(np.array_equal(kept[k], reference[k]) for k in kept)
     got = in_place.apply(u, np.empty_like(u))
