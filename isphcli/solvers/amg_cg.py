@@ -199,7 +199,7 @@ def lean_galerkin_product(R, A, P):
     product's rows."""
     if not (sp.issparse(R) and R.format == "bsr" and sp.issparse(P) and P.format == "bsr"):
         return R @ A @ P
-    block_rows, block_cols = R.blocksize
+    block_rows = R.blocksize[0]
     n_block_rows = R.shape[0] // block_rows
     if n_block_rows <= _GALERKIN_ROWS_PER_BLOCK:
         return R @ A @ P
@@ -211,10 +211,12 @@ def lean_galerkin_product(R, A, P):
                             shape=((last - first) * block_rows, R.shape[1]), blocksize=R.blocksize)
         pieces.append(rows @ A @ P)
         del rows
-    index_dtype = np.result_type(*(piece.indices.dtype for piece in pieces))
     offsets = np.cumsum([0] + [piece.indices.shape[0] for piece in pieces])
+    index_dtype = np.result_type(np.int32, *(piece.indices.dtype for piece in pieces))
+    if offsets[-1] >= np.iinfo(index_dtype).max:
+        index_dtype = np.dtype(np.int64)
     indptr = np.concatenate([pieces[0].indptr[:1].astype(index_dtype)]
-                            + [piece.indptr[1:].astype(index_dtype) + offsets[k] for k, piece in enumerate(pieces)])
+                            + [(piece.indptr[1:] + offsets[k]).astype(index_dtype) for k, piece in enumerate(pieces)])
     indices = np.concatenate([piece.indices.astype(index_dtype) for piece in pieces])
     data = np.concatenate([piece.data for piece in pieces])
     shape = (R.shape[0], P.shape[1])

@@ -92,3 +92,25 @@ def test_the_lean_prolongation_smoother_builds_pyamg_s_hierarchy_bitwise(monkeyp
                                                                                   np.zeros(M.shape[0])))
         x, info = spla.cg(M, b, rtol=1e-8, maxiter=60, M=precondition)
         assert info == 0 and np.linalg.norm(b - M @ x) <= 1e-8 * np.linalg.norm(b)
+
+
+def test_the_galerkin_product_by_blocks_of_rows_is_scipy_s_product_entry_for_entry(monkeypatch):
+    """``lean_galerkin_product`` forms R A P a block of R's rows at a time: its arrays (values, column indices and
+    their order, row pointers, index types) are those of scipy's ``R @ A @ P``, for every Galerkin product of a
+    hierarchy's set-up, here with more coarse rows than one block. (Compared as made: the set-up sorts the coarse
+    matrix in place afterwards.)"""
+    products = []
+    own = amg_cg.lean_galerkin_product
+
+    def compared(R, A, P):
+        lean, reference = own(R, A, P), R @ A @ P
+        same = lean.format == reference.format and lean.blocksize == reference.blocksize and all(
+            getattr(lean, name).dtype == getattr(reference, name).dtype
+            and np.array_equal(getattr(lean, name), getattr(reference, name)) for name in ("data", "indices", "indptr"))
+        products.append((R.shape[0], same))
+        return lean
+
+    monkeypatch.setattr(amg_cg, "lean_galerkin_product", compared)
+    AmgCG("test", 1e-8, 200, singular=False).amg_hierarchy(viscous_like_matrix(95, 100.0)[0])
+    assert products and products[0][0] > amg_cg._GALERKIN_ROWS_PER_BLOCK
+    assert all(same for _, same in products)
