@@ -48,8 +48,9 @@ def map_large_arrays() -> None:
     """Serve each allocation above 128 KiB (an array of 16,384 float64) from a memory mapping of its own, so that
     freeing it returns its memory to the system. glibc's malloc otherwise raises this threshold each time such a
     mapping is freed, up to 32 MiB, and serves the arrays below it from its heap, where a freed transient (the AMG
-    set-up's, some the size of the matrix) stays resident until the heap's top is free: the peak resident memory of
-    a 3-D step was 280 B per particle higher, 11 % of what the step's own arrays hold (docs/space3d.md, Memory).
+    set-up's, some the size of the matrix) stays resident until the heap's top is free: without this, the 3-D step's
+    peak resident memory per added particle (ten Cate, d/Δx = 4 to 5) was 4,003 B instead of 3,758
+    (docs/space3d.md, Memory of the step).
     Nothing is done where the C library has no ``mallopt`` (not glibc)."""
     import ctypes
 
