@@ -35,7 +35,7 @@ def test_amg_cg_falls_back_to_the_full_matrix_when_the_filtered_hierarchy_fails(
     shuffle = rng.permutation(A.shape[0])
     unrelated = diagonal_first(A[shuffle][:, shuffle])
 
-    def shuffled(data, indices, indptr, theta):
+    def shuffled(data, indices, indptr, theta, room=0.0):
         return unrelated.data.copy(), unrelated.indices.copy(), unrelated.indptr.copy()
 
     monkeypatch.setattr(amg_cg, "filtered_matrix", shuffled)
@@ -65,8 +65,9 @@ def test_amg_set_up_leaves_the_matrix_s_arrays_as_they_were(filtered):
 
 
 def test_the_lean_prolongation_smoother_builds_pyamg_s_hierarchy_bitwise(monkeypatch):
-    """The set-up's Jacobi prolongation smoother without pyamg's stacked copy of the Krylov basis and second copy of
-    D⁻¹A (``lean_prolongation_smoothing``) builds bitwise the hierarchy of pyamg's own, whose V-cycle preconditions
+    """The set-up's Jacobi prolongation smoother without pyamg's stacked copy of the Krylov basis, with the spectral
+    estimate iterating on D⁻¹A unformed and D⁻¹A formed on A's index arrays (``lean_prolongation_smoothing``) builds
+    bitwise the hierarchy of pyamg's own, whose V-cycle preconditions
     a solve to its tolerance; pyamg's own smoother is back in place after the set-up."""
     import contextlib
 
@@ -91,3 +92,25 @@ def test_the_lean_prolongation_smoother_builds_pyamg_s_hierarchy_bitwise(monkeyp
                                                                                   np.zeros(M.shape[0])))
         x, info = spla.cg(M, b, rtol=1e-8, maxiter=60, M=precondition)
         assert info == 0 and np.linalg.norm(b - M @ x) <= 1e-8 * np.linalg.norm(b)
+
+
+def test_the_galerkin_product_by_blocks_of_rows_is_scipy_s_product_entry_for_entry(monkeypatch):
+    """``lean_galerkin_product`` forms R A P a block of R's rows at a time: its arrays (values, column indices and
+    their order, row pointers, index types) are those of scipy's ``R @ A @ P``, for every Galerkin product of a
+    hierarchy's set-up, here with more coarse rows than one block. (Compared as made: the set-up sorts the coarse
+    matrix in place afterwards.)"""
+    products = []
+    own = amg_cg.lean_galerkin_product
+
+    def compared(R, A, P):
+        lean, reference = own(R, A, P), R @ A @ P
+        same = lean.format == reference.format and lean.blocksize == reference.blocksize and all(
+            getattr(lean, name).dtype == getattr(reference, name).dtype
+            and np.array_equal(getattr(lean, name), getattr(reference, name)) for name in ("data", "indices", "indptr"))
+        products.append((R.shape[0], same))
+        return lean
+
+    monkeypatch.setattr(amg_cg, "lean_galerkin_product", compared)
+    AmgCG("test", 1e-8, 200, singular=False).amg_hierarchy(viscous_like_matrix(95, 100.0)[0])
+    assert products and products[0][0] > amg_cg._GALERKIN_ROWS_PER_BLOCK
+    assert all(same for _, same in products)
