@@ -69,7 +69,8 @@ def fixed_points(resolution: float, steps: list[float], overrides: dict, toleran
     return dict(particles=solver.n, resolution=resolution, overrides=overrides, rows=rows)
 
 
-def krylov_fixed_point(resolution: float, dt: float, overrides: dict, restart: int, cycles: int, rtol: float):
+def krylov_fixed_point(resolution: float, dt: float, overrides: dict, restart: int, cycles: int, rtol: float,
+                       prepare=None):
     from scipy.sparse.linalg import LinearOperator, gmres
 
     raw = yaml.safe_load((ROOT / "configs" / "sdd_creeping.yaml").read_text())
@@ -79,6 +80,8 @@ def krylov_fixed_point(resolution: float, dt: float, overrides: dict, restart: i
     config = config_from_mapping(raw, settings, file="configs/sdd_creeping.yaml")
     stokes = stokes_settling_speed(config.model_dump(mode="json"))
     solver = StepSolver(config, build(config))
+    if prepare is not None:  # a change to the step under study (benchmarks/stabilised_fixed_point.py)
+        prepare(solver)
     for _ in range(20):  # past the first steps, whose pressure solves start from nothing
         solver.advance(dt)
     state = solver.restart_state()
