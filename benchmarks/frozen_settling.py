@@ -70,7 +70,7 @@ def fixed_points(resolution: float, steps: list[float], overrides: dict, toleran
 
 
 def krylov_fixed_point(resolution: float, dt: float, overrides: dict, restart: int, cycles: int, rtol: float,
-                       prepare=None):
+                       prepare=None, warm_steps: int = 20):
     from scipy.sparse.linalg import LinearOperator, gmres
 
     raw = yaml.safe_load((ROOT / "configs" / "sdd_creeping.yaml").read_text())
@@ -82,7 +82,7 @@ def krylov_fixed_point(resolution: float, dt: float, overrides: dict, restart: i
     solver = StepSolver(config, build(config))
     if prepare is not None:  # a change to the step under study (benchmarks/stabilised_fixed_point.py)
         prepare(solver)
-    for _ in range(20):  # past the first steps, whose pressure solves start from nothing
+    for _ in range(warm_steps):  # past the first steps, whose pressure solves start from nothing
         solver.advance(dt)
     state = solver.restart_state()
     floats = {k: v.copy() for k, v in state.items() if isinstance(v, np.ndarray) and v.dtype == np.float64}

@@ -98,8 +98,10 @@ def main():
         if overrides["numerics.pressure_projection"] == "incremental":
             solver.projection.__class__ = StabilisedIncrement
 
+    # stepped, the explicit form diverges for τ ≥ 2Δt: no steps are taken before the solve there
+    warm = 20 if args.tau < 2.0 * args.dt else 0
     result = krylov_fixed_point(args.resolution, args.dt, overrides, args.restart, args.cycles, args.rtol,
-                                prepare=stabilised)
+                                prepare=stabilised, warm_steps=warm)
     result["tau"], result["rough_only"] = args.tau, args.rough
     print(f"particles {result['particles']}, D/Δx = {args.resolution:g}, τ = {args.tau:g}, Δt = {args.dt:g}: "
           f"{result['error_percent']:+.4f} % after {result['products']} products (map residual "
