@@ -164,6 +164,22 @@ def closed_box(resolution: float, box_size, h_ratio: float = 1.0, layers: int | 
         walls=tuple((a, p) for a in range(3) for p in (0.0, fluid_box[a])))
 
 
+def cubic_lattice(across: int, dx: float, jitter: float = 0.0, seed: int = 0, periodic: bool = False):
+    """x, y, z of the ``across``³ simple cubic lattice ((i+½)Δx, (j+½)Δx, (k+½)Δx) on [0, across Δx)³, each
+    coordinate moved by up to ``jitter`` Δx (uniform, from ``seed``, x then y then z) and, if ``periodic``,
+    wrapped into the cube."""
+    sites = (np.arange(across) + 0.5) * dx
+    x, y, z = (a.ravel().copy() for a in np.meshgrid(sites, sites, sites, indexing="ij"))
+    if jitter:
+        rng = np.random.default_rng(seed)
+        for a in (x, y, z):
+            a += jitter * dx * rng.uniform(-1.0, 1.0, a.size)
+    if periodic:
+        for a in (x, y, z):
+            a %= across * dx
+    return x, y, z
+
+
 def periodic_cube(across: int, length: float = 1.0, jitter: float = 0.0, seed: int = 0) -> Setup3:
     """Fluid filling the cube [0, ``length``)³, periodic along every axis: the simple cubic lattice
     ((i+½)Δx, (j+½)Δx, (k+½)Δx), Δx = ``length``/``across``, h = Δx, each coordinate moved by up to
@@ -172,13 +188,7 @@ def periodic_cube(across: int, length: float = 1.0, jitter: float = 0.0, seed: i
     if across < 1 or not 0.0 <= jitter < 0.5:
         raise ValueError(f"periodic_cube: across must be ≥ 1 and jitter in [0, 0.5), got {across} and {jitter}")
     dx = length / across
-    sites = (np.arange(across) + 0.5) * dx
-    x, y, z = (a.ravel().copy() for a in np.meshgrid(sites, sites, sites, indexing="ij"))
-    if jitter:
-        rng = np.random.default_rng(seed)
-        for a in (x, y, z):
-            a += jitter * dx * rng.uniform(-1.0, 1.0, a.size)
-            a %= length
+    x, y, z = cubic_lattice(across, dx, jitter, seed, periodic=bool(jitter))
     n = x.size
     zeros = np.zeros(n)
     side = (float(length),) * 3

@@ -1,22 +1,14 @@
 import numpy as np
 import pytest
 
+from isphcli.cases.space3d import cubic_lattice
 from isphcli.sph.space3d.neighbors import Box3
 
 
 def lattice(n, dx, jitter=0.0, seed=0, periodic=False):
     """n × n × n simple cubic lattice of spacing dx on [0, n dx)³, optionally perturbed by up to jitter·dx along
-    each axis."""
-    g = (np.arange(n) + 0.5) * dx
-    x, y, z = (a.ravel().copy() for a in np.meshgrid(g, g, g, indexing="ij"))
-    if jitter:
-        rng = np.random.default_rng(seed)
-        for a in (x, y, z):
-            a += jitter * dx * rng.uniform(-1, 1, a.size)
-    if periodic:
-        for a in (x, y, z):
-            a %= n * dx
-    return x, y, z
+    each axis (``cases.space3d.cubic_lattice``)."""
+    return cubic_lattice(n, dx, jitter, seed, periodic)
 
 
 def box_of(x, y, z, length, periodic):
